@@ -3,7 +3,9 @@
 
 #include "meshio/image_io.h"
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace mltedit {
 
@@ -15,12 +17,22 @@ struct ImageDiff {
     // sqrt(max(0, mean((a - b)^2 - V_R))) (ALGORITHM.md §6); -1 when b has no variance layer.
     double rmse_denoised = -1;
     double b_noise = -1; // sqrt(mean V_R): the RMSE that b's own noise amounts to
+    size_t pixels = 0;   // pixels compared (all, or those of the mask)
 };
 
-// The main ("") layer of a against that of b. Throws std::runtime_error naming both files if a
+// The main ("") layer of a against that of b, over every pixel or, with `mask` (one byte per
+// pixel), over the pixels whose byte is non-zero. Throws std::runtime_error naming both files if a
 // layer is missing or the sizes differ.
 ImageDiff diff_images(const Image& a, const Image& b, const std::string& name_a,
-                      const std::string& name_b);
+                      const std::string& name_b, const std::vector<uint8_t>* mask = nullptr);
+
+// The edited region of a re-render (the paper's "edited regions", ALGORITHM.md §6): pixels where
+// a long difference render D = F - H changes the reference T by more than `threshold` of its
+// luminance, Y(|D_j|) > threshold * Y(T_j) + 1e-3 * mean Y(T) (the second term keeps black pixels
+// out). One byte per pixel; throws naming the files if the sizes differ.
+std::vector<uint8_t> edited_region(const Image& difference, const Image& reference,
+                                   double threshold, const std::string& name_d,
+                                   const std::string& name_r);
 
 // The main layer's rgb, or throws naming `name`.
 const std::vector<float>& main_layer(const Image& image, const std::string& name);

@@ -1,23 +1,53 @@
 // `mltedit diff A.exr B.exr`: compares two images' main R,G,B layers like pbrt's `imgtool diff`:
 // MSE, RMSE, relMSE = mean((a - b)^2 / (b^2 + eps)) with eps = 0.01 (B is the reference), and
 // per-channel means of both, and, when B has a variance layer, the RMSE with B's own noise removed
-// (ALGORITHM.md §6). Exit status 0; 1 if the images cannot be compared.
+// (ALGORITHM.md §6). `--layer NAME` tests A's layer NAME instead of its main image, so that the
+// estimates a re-render stores (cv, reuse, rerender) can be compared with a reference one by one.
+// `--region D.exr` adds the same figures inside the edited region that a long difference render D
+// marks (host/image_stats.h, edited_region; threshold `--region-threshold`).
+// Exit status 0; 1 if the images cannot be compared.
 #include "host/cli/commands.h"
 #include "host/image_stats.h"
 #include "meshio/image_io.h"
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace mltedit::cli {
 
 Command add_diff_command(CLI::App& app) {
     auto a = std::make_shared<std::string>();
     auto b = std::make_shared<std::string>();
+    auto layer = std::make_shared<std::string>();
+    auto region = std::make_shared<std::string>();
+    auto threshold = std::make_shared<double>(0.05);
     CLI::App* sub = app.add_subcommand("diff", "Compare two EXR images (B is the reference)");
     sub->add_option("A", *a, "Image to test")->required()->check(CLI::ExistingFile);
     sub->add_option("B", *b, "Reference image")->required()->check(CLI::ExistingFile);
-    return [a, b] {
+    sub->add_option("--layer", *layer,
+                    "Compare this layer of A (e.g. cv, reuse, rerender) instead of its main image");
+    sub->add_option("--region", *region,
+                    "Difference image D (mltedit render --integrator difference): also compare "
+                    "inside the edited region it marks")
+        ->check(CLI::ExistingFile);
+    sub->add_option("--region-threshold", *threshold,
+                    "Edited region: Y(|D|) above this fraction of the reference's luminance (0.05)")
+        ->check(CLI::PositiveNumber);
+    return [a, b, layer, region, threshold] {
         Image ia = read_exr(*a), ib = read_exr(*b);
+        if (!layer->empty()) {
+            const ImageLayer* l = ia.find_layer(*layer);
+            if (!l) {
+                std::string names;
+                for (const ImageLayer& x : ia.layers)
+                    if (!x.name.empty()) names += (names.empty() ? "" : ", ") + x.name;
+                throw ImageError(fmt::format("{}: no layer '{}' (layers: {})", *a, *layer,
+                                             names.empty() ? "none" : names));
+            }
+            ImageLayer main{"", l->rgb};
+            ia.layers = {main};
+        }
         ImageDiff d = diff_images(ia, ib, *a, *b);
         fmt::print("{}: mean ({:.6g}, {:.6g}, {:.6g})\n", *a, d.mean_a[0], d.mean_a[1],
                    d.mean_a[2]);
@@ -27,6 +57,27 @@ Command add_diff_command(CLI::App& app) {
         if (d.rmse_denoised >= 0)
             fmt::print("RMSE with the reference's noise removed {:.6g}\nreference noise {:.6g}\n",
                        d.rmse_denoised, d.b_noise);
+        if (!region->empty()) {
+            Image id = read_exr(*region);
+            std::vector<uint8_t> mask = edited_region(id, ib, *threshold, *region, *b);
+            ImageDiff r = diff_images(ia, ib, *a, *b, &mask);
+            fmt::print("region pixels {} of {}\n", r.pixels, mask.size());
+            int x0 = ib.width, y0 = ib.height, x1 = -1, y1 = -1;
+            for (size_t i = 0; i < mask.size(); ++i) {
+                if (!mask[i]) continue;
+                int x = (int)(i % ib.width), y = (int)(i / ib.width);
+                x0 = std::min(x0, x), y0 = std::min(y0, y);
+                x1 = std::max(x1, x), y1 = std::max(y1, y);
+            }
+            if (r.pixels > 0) fmt::print("region box {} {} {} {}\n", x0, y0, x1, y1);
+            if (r.pixels > 0) {
+                fmt::print("region MSE {:.6g}  RMSE {:.6g}  relMSE {:.6g}\n", r.mse, r.rmse,
+                           r.rel_mse);
+                if (r.rmse_denoised >= 0)
+                    fmt::print("region RMSE with the reference's noise removed {:.6g}\n",
+                               r.rmse_denoised);
+            }
+        }
         return 0;
     };
 }
