@@ -1,0 +1,184 @@
+"""benchlib.py: what bench/quality and bench/convergence share: running mltedit, reading its
+figures, the case list, cached references and the statistics over seeds (ALGORITHM.md §6).
+
+Python 3 standard library only. Every mltedit command a script runs is echoed to stderr, and
+every reference is rendered once and cached (outside the repository) under a name that encodes
+what made it, with the command kept in the report."""
+
+import math
+import os
+import re
+import shlex
+import statistics
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+# The shared scenes ($SHARED in a case list): ../shared/scenes beside the repository, or
+# $SCENES_DIR (as for bench/gallery.sh).
+SHARED = os.environ.get("SCENES_DIR", os.path.join(os.path.dirname(ROOT), "shared", "scenes"))
+
+# Methods that add H_M (and so carry its noise): their RMSE cannot fall below the floor.
+USES_SOURCE = ("rjn16", "rjn16-mlt", "ours")
+
+
+class Case:
+    def __init__(self, name, scene, edit, resolution, maxdepth):
+        self.name, self.resolution, self.maxdepth = name, resolution, int(maxdepth)
+        self.scene, self.edit = expand(scene), expand(edit)
+
+
+def expand(path):
+    path = path.replace("$SHARED", SHARED)
+    return path if os.path.isabs(path) else os.path.join(ROOT, path)
+
+
+def read_cases(path, only=None):
+    cases = []
+    with open(path) as f:
+        for lineno, line in enumerate(f, 1):
+            line = line.split("#", 1)[0].strip()
+            if not line:
+                continue
+            cols = line.split()
+            if len(cols) != 5:
+                sys.exit(f"{path}:{lineno}: expected 'name scene edit WxH maxdepth', got {line!r}")
+            case = Case(*cols)
+            for p in (case.scene, case.edit):
+                if not os.path.isfile(p):
+                    sys.exit(f"{path}:{lineno}: {p} does not exist")
+            if only is None or case.name in only:
+                cases.append(case)
+    if only:
+        missing = set(only) - {c.name for c in cases}
+        if missing:
+            sys.exit(f"{path}: no case named {', '.join(sorted(missing))}")
+    return cases
+
+
+class Mltedit:
+    def __init__(self, binary):
+        if not os.access(binary, os.X_OK):
+            sys.exit(f"{binary} is missing: build first (cmake --build build)")
+        self.binary = binary
+
+    def run(self, args, capture=True):
+        """Runs mltedit ARGS; returns (stdout + stderr, wall seconds). Exits on failure."""
+        cmd = [self.binary] + [str(a) for a in args]
+        print("+ " + shlex.join(cmd), file=sys.stderr, flush=True)
+        t0 = time.monotonic()
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        wall = time.monotonic() - t0
+        if p.returncode != 0:
+            sys.exit(f"failed ({p.returncode}): {shlex.join(cmd)}\n{p.stdout}")
+        return p.stdout, wall
+
+    def device(self):
+        out, _ = self.run(["devices"])
+        for line in out.splitlines():
+            m = re.match(r"^\[\d+\] (.*)  \(default\)$", line)
+            if m:
+                return m.group(1)
+        return "unknown"
+
+    def diff(self, image, reference, layer=None, region=None):
+        """The figures of `mltedit diff`: rmse (reference noise removed), relmse, noise (of the
+        reference), region_rmse (with `region`, a difference image)."""
+        args = ["diff", image, reference]
+        if layer:
+            args += ["--layer", layer]
+        if region:
+            args += ["--region", region]
+        out, _ = self.run(args)
+        figures = {}
+        for key, pattern in (
+            ("rmse", r"^RMSE with the reference's noise removed (\S+)"),
+            ("relmse", r"^MSE \S+  RMSE \S+  relMSE (\S+)"),
+            ("noise", r"^reference noise (\S+)"),
+            ("region_rmse", r"^region RMSE with the reference's noise removed (\S+)"),
+            ("region_pixels", r"^region pixels (\d+)"),
+        ):
+            m = re.search(pattern, out, re.M)
+            if m:
+                figures[key] = float(m.group(1))
+        m = re.search(r"^region box (\d+) (\d+) (\d+) (\d+)", out, re.M)
+        if m:
+            figures["region_box"] = tuple(int(x) for x in m.groups())
+        return figures
+
+
+def stage_times(output):
+    """Stage seconds from mltedit's summary line: '... (..., step 1 4.55 s, step 2 3.73 s,
+    total 8.56 s)' -> {'step 1': 4.55, 'step 2': 3.73, 'total': 8.56}."""
+    line = [l for l in output.splitlines() if l.startswith("wrote ")]
+    if not line:
+        return {}
+    inner = line[-1][line[-1].rfind("(") + 1 :]
+    return {m.group(1).strip(): float(m.group(2)) for m in re.finditer(r"([a-z][a-z 0-9]*?) ([0-9.]+) s\b", inner)}
+
+
+class References:
+    """H_M (S by path tracing), the reference T (path tracing, with its variance) and a long
+    difference render D (for the edited-region mask) per case, cached in `cache`."""
+
+    def __init__(self, mltedit, cache, ref_spp, diff_spp):
+        self.m, self.cache, self.ref_spp, self.diff_spp = mltedit, cache, ref_spp, diff_spp
+        self.commands = []
+        os.makedirs(cache, exist_ok=True)
+
+    def _render(self, name, args):
+        path = os.path.join(self.cache, name)
+        cmd = ["render"] + args + ["-o", path]
+        self.commands.append(shlex.join(["mltedit"] + [str(a) for a in cmd]))
+        if not os.path.isfile(path):
+            self.m.run(cmd + ["-q"])
+        return path
+
+    def source(self, case):
+        base = os.path.basename(os.path.dirname(case.scene))
+        return self._render(
+            f"H-{base}-{case.resolution}-d{case.maxdepth}-{self.ref_spp}.exr",
+            [case.scene, "--resolution", case.resolution, "--maxdepth", case.maxdepth,
+             "--spp", self.ref_spp, "--seed", 1000])
+
+    def target(self, case):
+        return self._render(
+            f"R-{case.name}-{case.resolution}-d{case.maxdepth}-{self.ref_spp}.exr",
+            [case.scene, "--edit", case.edit, "--resolution", case.resolution, "--maxdepth",
+             case.maxdepth, "--spp", self.ref_spp, "--seed", 2000])
+
+    def difference(self, case):
+        return self._render(
+            f"D-{case.name}-{case.resolution}-d{case.maxdepth}-{self.diff_spp}.exr",
+            [case.scene, "--edit", case.edit, "--integrator", "difference", "--resolution",
+             case.resolution, "--maxdepth", case.maxdepth, "--spp", self.diff_spp, "--seed", 3000])
+
+
+def method_args(case, method, spp, source, seed):
+    """mltedit arguments that render `method` ('pt', 'pssmlt', 'rjn16', 'rjn16-mlt', 'ours' or
+    'ours N1:N2') of a case at `spp`."""
+    common = ["--resolution", case.resolution, "--maxdepth", case.maxdepth, "--seed", seed]
+    if method == "pt":
+        return ["render", case.scene, "--edit", case.edit, "--spp", spp] + common
+    args = ["rerender", case.scene, "--edit", case.edit, "--source", source, "--spp", spp]
+    if method.startswith("ours "):
+        args += ["--method", "ours", "--split", method.split()[1]]
+    else:
+        args += ["--method", method]
+    return args + common
+
+
+def mean_std(xs):
+    xs = [x for x in xs if x is not None]
+    if not xs:
+        return None, None
+    return statistics.fmean(xs), (statistics.stdev(xs) if len(xs) > 1 else 0.0)
+
+
+def equal_time_rmse(rmse, seconds, target_seconds, floor):
+    """The RMSE a method would reach in `target_seconds`, extrapolated from its RMSE in `seconds`
+    assuming the error variance above the floor falls as 1/time (independent work; the H_M floor,
+    for the methods that add H_M, does not fall): sqrt(f^2 + (rmse^2 - f^2) * seconds / target)."""
+    f2 = floor * floor
+    return math.sqrt(f2 + max(0.0, rmse * rmse - f2) * seconds / target_seconds)
