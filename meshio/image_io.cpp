@@ -3,6 +3,7 @@
 
 #include "meshio/atomic_file.h"
 
+#include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
@@ -56,13 +57,25 @@ void write_exr(const std::string& path, const Image& image) {
         for (const auto& [key, value] : image.metadata)
             header.insert(key, Imf::StringAttribute(value));
         Imf::FrameBuffer frame;
-        const size_t x_stride = 3 * sizeof(float);
-        const size_t y_stride = x_stride * size_t(image.width);
+        // OpenEXR converts pixel types when reading but not when writing: half channels need
+        // half buffers, kept alive until writePixels.
+        std::vector<std::vector<Imath::half>> halves;
+        halves.reserve(image.layers.size());
         for (const ImageLayer& layer : image.layers) {
+            const void* base = layer.rgb.data();
+            Imf::PixelType type = Imf::FLOAT;
+            size_t size = sizeof(float);
+            if (image.half) {
+                halves.emplace_back(layer.rgb.begin(), layer.rgb.end());
+                base = halves.back().data();
+                type = Imf::HALF;
+                size = sizeof(Imath::half);
+            }
+            const size_t x_stride = 3 * size, y_stride = x_stride * size_t(image.width);
             for (int c = 0; c < 3; ++c) {
                 const std::string name = channel_name(layer.name, c);
-                header.channels().insert(name, Imf::Channel(Imf::FLOAT));
-                frame.insert(name, Imf::Slice::Make(Imf::FLOAT, layer.rgb.data() + c,
+                header.channels().insert(name, Imf::Channel(type));
+                frame.insert(name, Imf::Slice::Make(type, static_cast<const char*>(base) + c * size,
                                                     header.dataWindow(), x_stride, y_stride));
             }
         }

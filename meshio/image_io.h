@@ -24,6 +24,8 @@ struct Image {
     int width = 0, height = 0;
     std::vector<ImageLayer> layers;
     std::map<std::string, std::string> metadata; // EXR string attributes
+    bool half =
+        false; // write_exr: 16-bit half channels instead of 32-bit float (read: always float)
 
     const ImageLayer* find_layer(const std::string& name) const; // nullptr when absent
 };
@@ -33,7 +35,8 @@ class ImageError : public std::runtime_error {
     using runtime_error::runtime_error;
 };
 
-// 32-bit float channels for every layer, metadata as string attributes, ZIP compression.
+// 32-bit float (or, with Image.half, 16-bit half) channels for every layer, metadata as string
+// attributes, ZIP compression.
 void write_exr(const std::string& path, const Image& image);
 
 // Groups the channels X.R, X.G, X.B into layer X (and R, G, B into layer ""), in channel-name

@@ -88,6 +88,36 @@ TEST_CASE("image_io: EXR round trip keeps every layer and the metadata", "[image
     CHECK(dir.entries() == 1); // no temporary file left next to it
 }
 
+TEST_CASE("image_io: half-float EXRs round to 11 bits and are half the size", "[image_io]") {
+    TempDir dir;
+    Image image;
+    image.width = 64;
+    image.height = 48;
+    image.layers.push_back({"", random_rgb(64, 48, 4, 0.0f, 4.0f)});
+    image.layers.push_back({"variance", random_rgb(64, 48, 5, 1e-4f, 1e-3f)});
+    write_exr(dir.file("full.exr"), image);
+    image.half = true;
+    write_exr(dir.file("half.exr"), image);
+    Image back = read_exr(dir.file("half.exr"));
+    REQUIRE(back.layers.size() == 2);
+    for (const ImageLayer& layer : image.layers) {
+        const ImageLayer* read = back.find_layer(layer.name);
+        REQUIRE(read != nullptr);
+        double worst = 0;
+        int changed = 0;
+        for (size_t i = 0; i < layer.rgb.size(); ++i) {
+            worst = std::max(worst, (double)std::fabs(read->rgb[i] - layer.rgb[i]) / layer.rgb[i]);
+            changed += read->rgb[i] != layer.rgb[i];
+        }
+        // Round to nearest with a 10-bit stored mantissa: relative error at most 2^-11.
+        CHECK(worst <= std::ldexp(1.0, -11));
+        CHECK(changed > 0); // it really is stored as half
+    }
+    const auto full = std::filesystem::file_size(dir.file("full.exr"));
+    const auto half = std::filesystem::file_size(dir.file("half.exr"));
+    CHECK(half < 0.6 * full);
+}
+
 TEST_CASE("image_io: EXR errors name the file", "[image_io]") {
     TempDir dir;
     const std::string missing = dir.file("missing.exr");

@@ -26,6 +26,9 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
     sub.add_flag("--lenient", o.lenient,
                  "Substitute grey diffuse for unsupported materials and skip unsupported shapes, "
                  "with a warning, instead of failing");
+    sub.add_flag(
+        "--half", o.half,
+        "Write the EXR's channels as 16-bit half floats (half the size, 11-bit precision)");
 }
 
 void add_mlt_options(CLI::App& sub, MltOptions& o) {

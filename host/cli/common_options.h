@@ -23,6 +23,7 @@ struct CommonOptions {
     int max_depth = -1;
     bool quiet = false;
     bool lenient = false;
+    bool half = false; // write the EXR channels as 16-bit half floats
 };
 
 void add_common_options(CLI::App& sub, CommonOptions& o);

@@ -123,6 +123,7 @@ Command add_render_command(CLI::App& app) {
         if (!difference)
             out.metadata["mltedit:scene_hash"] = fmt::format("{:016x}", scene_hash(host));
         out.metadata["mltedit:nonfinite_samples"] = std::to_string(img.nonfinite_samples);
+        out.half = o->half;
         write_exr(exr, out);
         std::string png = png_path_for(exr);
         if (difference)

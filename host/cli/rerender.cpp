@@ -260,6 +260,7 @@ Command add_rerender_command(CLI::App& app) {
                 md[std::string("mltedit:blend_") + blend_path_name((BlendPath)p)] =
                     std::to_string(r.blend_paths[p]);
         }
+        out.half = o.half;
         write_exr(exr, out);
         std::string png = png_path_for(exr);
         write_png_srgb(png, out.layers[0].rgb, out.width, out.height);
