@@ -1,10 +1,14 @@
 // light_table.cpp: the light array and its selection distribution.
 //
 // Lights are chosen for next-event estimation in proportion to their power (pbrt's "power" light
-// sampler): area lights pi * area * Y(L) (twice for two-sided), point lights 4 pi Y(I), distant
-// lights pi r^2 Y(L) and the infinite light 4 pi * pi r^2 Y(L), with r the scene's bounding radius.
+// sampler): area lights pi * area * Y(L) (twice for two-sided), point lights 4 pi Y(I), spot
+// lights 2 pi Y(I) ((1 - cos_inner) + (cos_inner - cos_outer) / 2) (pbrt-v4's SpotLight::Phi),
+// distant lights pi r^2 Y(L) and the infinite light 4 pi * pi r^2 Y(L) (Y(L) times the map's mean
+// luminance with a map), with r the scene's bounding radius.
 // Emitters of zero radiance are left out, so they are never selected and never hit as lights.
 #include "host/scene_setup.h"
+
+#include "host/envmap.h"
 
 #include "kernels/shared/vecmath.h"
 
@@ -58,9 +62,11 @@ void build_light_table(const SceneDesc& scene, HostScene& host) {
     }
 
     host.info.infinite_light = -1;
+    host.envmap.clear();
     for (const LightDesc& desc : scene.lights) {
         float y = luminance(desc.L);
-        if (!(y > 0)) continue;
+        double map_mean = desc.map ? envmap_mean_luminance(*desc.map) : 1.0;
+        if (!(y > 0) || !(map_mean > 0)) continue;
         Light light{};
         set_rgb(light.L, desc.L);
         double phi = 0;
@@ -75,12 +81,25 @@ void build_light_table(const SceneDesc& scene, HostScene& host) {
             set_rgb(light.pos_dir, normalize(desc.direction));
             phi = M_PI * r * r * y;
             break;
+        case LightDesc::Spot:
+            light.type = MLT_LIGHT_SPOT;
+            set_rgb(light.pos_dir, desc.position);
+            set_rgb(light.axis, normalize(desc.direction));
+            light.cos_inner = desc.cos_inner;
+            light.cos_outer = desc.cos_outer;
+            phi = 2 * M_PI * y *
+                  ((1 - desc.cos_inner) + (double(desc.cos_inner) - desc.cos_outer) / 2);
+            break;
         case LightDesc::Infinite:
             if (host.info.infinite_light >= 0)
                 throw SceneError(desc.loc, "only one infinite light is supported");
             light.type = MLT_LIGHT_INFINITE;
             host.info.infinite_light = (int)host.lights.size();
-            phi = 4 * M_PI * M_PI * r * r * y;
+            if (desc.map) {
+                light.envmap = 1u;
+                host.envmap = build_envmap_buffer(*desc.map, desc.light_to_world);
+            }
+            phi = 4 * M_PI * M_PI * r * r * y * map_mean;
             break;
         }
         host.lights.push_back(light);

@@ -21,6 +21,7 @@ uint64_t scene_hash(const HostScene& host) {
     add_vector(h, host.geometry.prims);
     add_vector(h, host.geometry.spheres);
     add_vector(h, host.lights);
+    add_vector(h, host.envmap);
     add_vector(h, host.materials_s);
     return h.value();
 }

@@ -110,6 +110,7 @@ DeviceScene upload_scene(Device& device, const HostScene& host) {
     d.materials_s = make_buffer(device, host.materials_s, d.bytes);
     d.materials_t = make_buffer(device, host.materials_t, d.bytes);
     d.edited = make_buffer(device, host.edited, d.bytes);
+    d.envmap = make_buffer(device, host.envmap, d.bytes);
     return d;
 }
 
@@ -124,6 +125,7 @@ void set_scene_args(cl::Kernel& kernel, const DeviceScene& scene) {
     kernel.setArg(7, scene.materials_s);
     kernel.setArg(8, scene.materials_t);
     kernel.setArg(9, scene.edited);
+    kernel.setArg(10, scene.envmap);
 }
 
 } // namespace mltedit

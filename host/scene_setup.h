@@ -28,6 +28,7 @@ struct HostScene {
     std::vector<Material> materials_s;
     std::vector<Material> materials_t; // == materials_s for single-scene rendering
     std::vector<uint32_t> edited;      // per material: 1 iff S and T differ
+    std::vector<float> envmap;         // the infinite light's map (host/envmap.h), or empty
 };
 
 // Builds geometry, BVH, the light table (selection by power) and the camera. `target` may be null
@@ -36,7 +37,8 @@ HostScene prepare_scene(const SceneDesc& source, const SceneDesc* target,
                         const SceneOverrides& overrides);
 
 // The light table: one entry per emitting primitive with non-zero radiance, plus the point,
-// distant and infinite lights; select_prob proportional to power. Fills geometry.prims[i].light.
+// spot, distant and infinite lights; select_prob proportional to power. Fills
+// geometry.prims[i].light, and the environment map buffer when the infinite light has a map.
 void build_light_table(const SceneDesc& scene, HostScene& host);
 
 // Camera fields of SceneInfo from the scene's camera and the final resolution.
@@ -44,7 +46,8 @@ void setup_camera(const CameraDesc& camera, int width, int height, SceneInfo& in
 
 struct DeviceScene {
     SceneInfo info{};
-    cl::Buffer nodes, prims, verts, spheres, lights, light_cdf, materials_s, materials_t, edited;
+    cl::Buffer nodes, prims, verts, spheres, lights, light_cdf, materials_s, materials_t, edited,
+        envmap;
     size_t bytes = 0; // device memory held by the buffers
 };
 
@@ -52,7 +55,7 @@ DeviceScene upload_scene(Device& device, const HostScene& host);
 
 // Sets a kernel's scene arguments (MLT_SCENE_KERNEL_ARGS in kernels/shared/scene_view.h) at
 // indices [0, kSceneKernelArgs); the kernel's own arguments follow.
-constexpr int kSceneKernelArgs = 10;
+constexpr int kSceneKernelArgs = 11;
 void set_scene_args(cl::Kernel& kernel, const DeviceScene& scene);
 
 } // namespace mltedit

@@ -9,6 +9,29 @@
 //                        spectrum becomes its value near 550 nm); roughness as conductor
 //   mirror (v3)          spectrum Kr = 0.9
 //   interface (v3: none) no parameters: the ray passes through
+//   coateddiffuse        spectrum reflectance = 0.5 (clamped to [0, 1]); roughness = 0,
+//                        uroughness, vroughness, remaproughness as conductor; float/spectrum
+//                        eta = 1.5; accepted but not simulated (bsdf_coated.h): float thickness
+//                        = 0.01, spectrum albedo = 0 (a warning when not 0), float g = 0 (in
+//                        (-1, 1)), integer maxdepth = 10, nsamples = 1
+//   plastic (v3)         coateddiffuse with reflectance Kd = 0.25, eta 1.5, the coat's reflection
+//                        scaled by Ks = 0.25 (clamped to [0, 1]), float roughness = 0.1
+//   substrate (v3)       coateddiffuse with reflectance Kd = 0.5, uroughness = vroughness = 0.1,
+//                        and a coat reflecting Ks = 0.5 at normal incidence: eta from
+//                        R0 = max(Ks) (<= 0.99), tinted by Ks / max(Ks)
+//   coatedconductor      interface.roughness, interface.uroughness, interface.vroughness = 0,
+//                        interface.eta = 1.5, conductor.roughness, conductor.uroughness,
+//                        conductor.vroughness = 0, remaproughness = true (both layers);
+//                        spectrum conductor.eta, conductor.k = copper, or spectrum reflectance
+//                        (pbrt-v4's artist mode: eta 1, k = 2 sqrt(r) / sqrt(1 - r)), not both;
+//                        thickness, albedo, g, maxdepth, nsamples as coateddiffuse
+//   thindielectric       float/spectrum eta = 1.5 (smooth only, as pbrt-v4)
+//   diffusetransmission  spectrum reflectance = 0.25, transmittance = 0.25, float scale = 1;
+//                        each scaled and clamped to [0, 1] (a warning when R + T > 1)
+//   mix                  string materials (two named materials defined before it), float amount
+//                        = 0.5 (clamped to [0, 1]): the probability of the second. Resolved per
+//                        hit by a hash (bsdf_mix.h); cycles and nesting deeper than
+//                        MLT_MIX_MAX_DEPTH are refused
 // Roughness becomes GGX alpha: alpha = sqrt(roughness) when remaproughness is true (pbrt-v4's
 // TrowbridgeReitzDistribution::RoughnessToAlpha), else alpha = roughness. Every colour or float
 // parameter may also be a "texture" naming a constant texture. The Material struct is zeroed
@@ -22,11 +45,12 @@
 
 namespace mltedit {
 
-// Resolves `type` (written at type_loc) with its parameters. An unsupported type throws, or,
-// with options.lenient, gives a grey diffuse (0.5) and appends a warning.
+// Resolves `type` (written at type_loc) with its parameters; `scene` supplies the named materials
+// a mix refers to. An unsupported type throws, or, with options.lenient, gives a grey diffuse
+// (0.5) and appends a warning.
 Material make_material(const std::string& type, const SourceLoc& type_loc, const ParamList& params,
-                       const TextureTable& textures, const LoadOptions& options,
-                       std::vector<std::string>& warnings);
+                       const TextureTable& textures, const SceneDesc& scene,
+                       const LoadOptions& options, std::vector<std::string>& warnings);
 
 // A zeroed Material of a diffuse type with the given reflectance.
 Material diffuse_material(float3 reflectance);

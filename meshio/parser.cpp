@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -60,14 +61,29 @@ void SceneParser::parse_string(const std::string& text, const std::string& name,
     parse(lexer, base_dir, 0);
 }
 
+namespace {
+
+const char* begin_name(int kind) {
+    static const char* const kNames[] = {"AttributeBegin", "TransformBegin", "ObjectBegin"};
+    return kNames[kind];
+}
+
+const char* end_name(int kind) {
+    static const char* const kNames[] = {"AttributeEnd", "TransformEnd", "ObjectEnd"};
+    return kNames[kind];
+}
+
+} // namespace
+
 void SceneParser::finish() {
     if (!blocks_.empty()) {
         const Block& open = blocks_.back();
-        throw SceneError(open.loc,
-                         std::string(open.attribute ? "AttributeBegin" : "TransformBegin") +
-                             " is never closed (missing " +
-                             (open.attribute ? "AttributeEnd" : "TransformEnd") + ")");
+        int kind = int(open.kind);
+        std::string what = open.kind == BlockKind::Object ? "ObjectBegin \"" + open_object_ + "\""
+                                                          : std::string(begin_name(kind));
+        throw SceneError(open.loc, what + " is never closed (missing " + end_name(kind) + ")");
     }
+    flatten_instances();
 }
 
 void SceneParser::parse(Lexer& lexer, const std::string& base_dir, int depth) {
@@ -96,11 +112,9 @@ void SceneParser::directive(const Token& word, Lexer& lexer, const std::string& 
     } else if (d == "WorldEnd") {
         require_world(word); // pbrt-v3; nothing to do
     } else if (d == "AttributeBegin" || d == "TransformBegin") {
-        bool attribute = d == "AttributeBegin";
-        if (attribute) require_world(word);
-        blocks_.push_back(Block{attribute, word.loc, state_});
+        block_begin(word, d == "AttributeBegin" ? BlockKind::Attribute : BlockKind::Transform);
     } else if (d == "AttributeEnd" || d == "TransformEnd") {
-        attribute_end(word, d == "AttributeEnd");
+        block_end(word, d == "AttributeEnd" ? BlockKind::Attribute : BlockKind::Transform);
     } else if (d == "ReverseOrientation") {
         require_world(word);
         state_.reverse_orientation = !state_.reverse_orientation;
@@ -118,15 +132,19 @@ void SceneParser::directive(const Token& word, Lexer& lexer, const std::string& 
     } else if (d == "Texture") {
         texture_directive(word, lexer);
     } else if (d == "LightSource") {
-        light_source(word, lexer);
+        light_source(word, lexer, base_dir);
     } else if (d == "AreaLightSource") {
         area_light_source(word, lexer);
     } else if (d == "MakeNamedMedium" || d == "MediumInterface") {
         medium_directive(word, lexer);
-    } else if (d == "ObjectBegin" || d == "ObjectEnd" || d == "ObjectInstance" ||
-               d == "TransformTimes" || d == "ActiveTransform") {
-        throw SceneError(word.loc, d + " is not supported by mltedit (no object instancing or "
-                                       "motion blur)");
+    } else if (d == "ObjectBegin") {
+        object_begin(word, lexer);
+    } else if (d == "ObjectEnd") {
+        block_end(word, BlockKind::Object);
+    } else if (d == "ObjectInstance") {
+        object_instance(word, lexer);
+    } else if (d == "TransformTimes" || d == "ActiveTransform") {
+        throw SceneError(word.loc, d + " is not supported by mltedit (no motion blur)");
     } else {
         throw SceneError(word.loc, "unknown directive '" + d + "'");
     }
@@ -197,23 +215,112 @@ void SceneParser::transform_directive(const Token& word, Lexer& lexer) {
     }
 }
 
-void SceneParser::attribute_end(const Token& word, bool attribute) {
-    if (attribute) require_world(word);
-    if (blocks_.empty())
-        throw SceneError(word.loc, word.text + " without a matching " +
-                                       (attribute ? "AttributeBegin" : "TransformBegin"));
+void SceneParser::block_begin(const Token& word, BlockKind kind) {
+    if (kind != BlockKind::Transform) require_world(word);
+    blocks_.push_back(Block{kind, word.loc, state_});
+}
+
+void SceneParser::block_end(const Token& word, BlockKind kind) {
+    if (kind != BlockKind::Transform) require_world(word);
+    if (blocks_.empty() || (kind == BlockKind::Object && open_object_.empty()))
+        throw SceneError(word.loc, word.text + " without a matching " + begin_name(int(kind)));
     Block open = blocks_.back();
-    if (open.attribute != attribute)
+    if (open.kind != kind)
         throw SceneError(word.loc,
                          fmt::format("{} does not match the {} at line {}, column {}", word.text,
-                                     open.attribute ? "AttributeBegin" : "TransformBegin",
-                                     open.loc.line, open.loc.column));
+                                     begin_name(int(open.kind)), open.loc.line, open.loc.column));
     blocks_.pop_back();
-    if (attribute) {
-        state_ = open.saved;
-    } else {
+    if (kind == BlockKind::Transform) {
         state_.ctm = open.saved.ctm;
+    } else {
+        state_ = open.saved;
     }
+    if (kind == BlockKind::Object) open_object_.clear();
+}
+
+// pbrt-v4: ObjectBegin "name" is an AttributeBegin that also opens the definition of `name`.
+void SceneParser::object_begin(const Token& word, Lexer& lexer) {
+    require_world(word);
+    Token name = expect_string(lexer, word, "an object name");
+    if (!open_object_.empty()) {
+        const SourceLoc& at = objects_.at(open_object_).loc;
+        throw SceneError(word.loc, fmt::format("ObjectBegin inside the definition of object \"{}\" "
+                                               "(opened at line {}, column {}): object "
+                                               "definitions cannot be nested",
+                                               open_object_, at.line, at.column));
+    }
+    auto found = objects_.find(name.text);
+    if (found != objects_.end())
+        throw SceneError(name.loc, fmt::format("object \"{}\" is defined twice (first at {})",
+                                               name.text, found->second.loc.str()));
+    block_begin(word, BlockKind::Object);
+    objects_[name.text].loc = word.loc;
+    open_object_ = name.text;
+}
+
+void SceneParser::object_instance(const Token& word, Lexer& lexer) {
+    require_world(word);
+    Token name = expect_string(lexer, word, "an object name");
+    if (!open_object_.empty())
+        throw SceneError(word.loc, "ObjectInstance inside the definition of object \"" +
+                                       open_object_ + "\" (pbrt-v4 does not allow it)");
+    instances_.push_back(InstanceUse{name.text, word.loc, name.loc, state_.ctm});
+}
+
+void SceneParser::flatten_instances() {
+    for (const InstanceUse& use : instances_) {
+        auto found = objects_.find(use.name);
+        if (found == objects_.end()) {
+            std::string known;
+            for (const auto& [name, def] : objects_)
+                known += (known.empty() ? "" : ", ") + ("\"" + name + "\"");
+            throw SceneError(use.name_loc,
+                             "ObjectInstance names the unknown object \"" + use.name +
+                                 "\" (defined objects: " + (known.empty() ? "none" : known) + ")");
+        }
+        const ObjectDef& def = found->second;
+        const Mat4& m = use.ctm;
+        Mat4 inv;
+        if (!inverse(m, inv))
+            throw SceneError(use.loc,
+                             "the transform at ObjectInstance is singular (a zero scale?)");
+        const bool swaps = det3x3(m) < 0;
+        for (const TriangleMeshDesc& src : def.meshes) {
+            TriangleMeshDesc mesh = src;
+            for (float3& p : mesh.p)
+                p = to_float3(apply_point(m, to_vec3d(p)));
+            for (float3& n : mesh.n) {
+                Vec3d w = apply_normal(inv, to_vec3d(n));
+                double len = std::sqrt(w.x * w.x + w.y * w.y + w.z * w.z);
+                n = to_float3(Vec3d{w.x / len, w.y / len, w.z / len});
+            }
+            // pbrt-v4 transforms an instance's normals as normals (M^-T n). A triangle's
+            // normal is a cross product of transformed edges, which a reflection negates: the
+            // flag compensates.
+            mesh.flip_normals = src.flip_normals != swaps;
+            scene_.meshes.push_back(std::move(mesh));
+        }
+        if (!def.spheres.empty()) {
+            double s = 0;
+            if (!is_similarity(m, &s))
+                throw SceneError(use.loc,
+                                 "object \"" + use.name + "\" holds a sphere (" +
+                                     def.spheres[0].loc.str() +
+                                     "), and its ObjectInstance has a non-uniform scale, shear "
+                                     "or projection (spheres need a similarity)");
+            for (const SphereDesc& src : def.spheres) {
+                SphereDesc sphere = src;
+                sphere.center = to_float3(apply_point(m, to_vec3d(src.center)));
+                sphere.radius = float(src.radius * s);
+                // The instance transform carries the normal (M^-T n): a sphere's outward
+                // normal stays outward under a reflection, so its flag is kept.
+                sphere.flip_normals = src.flip_normals;
+                scene_.spheres.push_back(sphere);
+            }
+        }
+    }
+    instances_.clear();
+    objects_.clear();
 }
 
 void SceneParser::camera(const Token& word, Lexer& lexer) {
@@ -289,12 +396,24 @@ void SceneParser::option_directive(const Token& word, Lexer& lexer) {
     } else if (d == "Sampler") {
         scene_.spp = params.get_int("pixelsamples", scene_.spp, Range::Positive);
     } else if (d == "Integrator") {
+        // Every integrator name is accepted (bdpt, volpath, sppm, mlt, ...): the image they
+        // converge to is the same, and mltedit renders it with its own sampler. Only maxdepth
+        // carries over; the note is one line, whatever other parameters the integrator has.
         scene_.integrator = type.text;
+        bool has_depth = params.has("maxdepth");
         scene_.max_depth = params.get_int("maxdepth", scene_.max_depth, Range::NonNegative);
-        if (type.text != "path")
-            warn(type.loc, "Integrator \"" + type.text +
-                               "\" is not implemented: mltedit's own "
-                               "path sampler is used");
+        if (type.text != "path") {
+            bool others = false;
+            for (const Param& p : params.all())
+                others |= !p.used;
+            params.mark_all_used();
+            warn(type.loc,
+                 "Integrator \"" + type.text +
+                     "\" is not implemented: mltedit's own path sampler is used" +
+                     (has_depth ? fmt::format(" (maxdepth {} is honoured", scene_.max_depth)
+                                : std::string(" (maxdepth 5, pbrt's default")) +
+                     (others ? "; its other parameters are ignored)" : ")"));
+        }
     } else if (d == "PixelFilter") {
         if (type.text != "box") {
             params.mark_all_used();
@@ -344,6 +463,7 @@ void SceneParser::warn(const SourceLoc& loc, const std::string& message) {
 }
 
 void SceneParser::report_unused(const ParamList& params) {
+    reject_media_params(params);
     for (const Param* p : params.unused())
         warn(p->loc, "parameter \"" + p->decl() + "\" of " + params.context() + " is not used");
 }

@@ -9,6 +9,7 @@
 #include "../kernels/shared/types.h"
 
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -62,12 +63,29 @@ struct AreaLightDesc {
     SourceLoc loc;
 };
 
-// LightSource: point, distant, infinite (constant).
+// The image of LightSource "infinite" "string filename": linear RGB (PNGs decoded from sRGB),
+// clamped to >= 0, row-major from the top-left. pbrt-v4 maps a square image with its equal-area
+// octahedral mapping; pbrt-v3's lat-long images (phi = 2 pi u, theta = pi v from +z) are the
+// other kind (meshio/envmap.h decides which).
+struct EnvironmentMap {
+    enum Mapping { EqualArea, LatLong } mapping = EqualArea;
+    int width = 0, height = 0;
+    std::vector<float> rgb; // 3 * width * height
+    std::string path;
+};
+
+// LightSource: point, spot, distant, infinite (constant or an environment map).
 struct LightDesc {
-    enum Type { Point, Distant, Infinite } type = Point;
-    float3 L{1, 1, 1};         // point: intensity I; distant, infinite: radiance L; scale applied
-    float3 position{0, 0, 0};  // point: world-space position (from, under the CTM)
-    float3 direction{0, 0, 1}; // distant: unit world-space direction *towards* the light
+    enum Type { Point, Distant, Infinite, Spot } type = Point;
+    float3 L{1, 1, 1};         // point, spot: intensity I; distant, infinite: radiance L (the
+                               // map's multiplier with a map); scale (and power) applied
+    float3 position{0, 0, 0};  // point, spot: world-space position (from, under the CTM)
+    float3 direction{0, 0, 1}; // distant: unit world-space direction *towards* the light; spot:
+                               // unit world-space axis of the cone (from -> to)
+    float cos_inner = 1;       // spot: cos(coneangle - conedelta): full intensity inside
+    float cos_outer = 1;       // spot: cos(coneangle): no light outside
+    std::shared_ptr<const EnvironmentMap> map; // infinite: the map, or null for constant L
+    Transform light_to_world; // infinite with a map: the CTM's rotation (unit scale, no shift)
     SourceLoc loc;
 };
 

@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include <cstring>
+
 namespace mltedit {
 
 namespace {
@@ -52,9 +54,23 @@ class Matcher {
         warn_unused_new_materials();
 
         SceneDesc out = s_;
+        std::vector<int> s_of_t(t_.materials.size(), -1);
+        for (size_t i = 0; i < t_of_s_.size(); ++i)
+            s_of_t[t_of_s_[i]] = int(i);
         for (size_t i = 0; i < out.materials.size(); ++i) {
             out.materials[i] = t_.materials[t_of_s_[i]];
             out.material_locs[i] = t_.material_locs[t_of_s_[i]];
+            // A mix names materials by T's indices: renumber them as S's.
+            Material& m = out.materials[i];
+            if (m.type != MLT_MAT_MIX) continue;
+            for (uint* id : {&m.mix_a, &m.mix_b}) {
+                if (s_of_t[*id] < 0)
+                    fail(out.material_locs[i],
+                         "mix material \"" + t_.material_names[t_of_s_[i]] + "\" uses " +
+                             material_label(t_, int(*id)) + ", which S does not define (a mix " +
+                             "in a second scene file may only use materials of S)");
+                *id = uint(s_of_t[*id]);
+            }
         }
         out.textures = t_.textures;
         out.warnings = t_.warnings;
@@ -148,7 +164,7 @@ class Matcher {
         if (t_.lights.size() != s_.lights.size())
             fail(t_file(), fmt::format("T has {} lights (LightSource), S has {}", t_.lights.size(),
                                        s_.lights.size()));
-        static const char* const kTypes[] = {"point", "distant", "infinite"};
+        static const char* const kTypes[] = {"point", "distant", "infinite", "spot"};
         for (size_t k = 0; k < t_.lights.size(); ++k) {
             const LightDesc& a = t_.lights[k];
             const LightDesc& b = s_.lights[k];
@@ -165,6 +181,13 @@ class Matcher {
             if (!same(a.direction, b.direction))
                 fail(a.loc, who + " points along " + show(a.direction) + ", " + s_light +
                                 " along " + show(b.direction));
+            if (a.cos_inner != b.cos_inner || a.cos_outer != b.cos_outer)
+                fail(a.loc, who + " has another cone (coneangle, conedelta) than " + s_light);
+            bool same_map = a.map == b.map || (a.map && b.map && a.map->path == b.map->path &&
+                                               a.map->rgb == b.map->rgb);
+            if (!same_map ||
+                std::memcmp(&a.light_to_world, &b.light_to_world, sizeof(Transform)) != 0)
+                fail(a.loc, who + " has another environment map or map rotation than " + s_light);
         }
     }
 

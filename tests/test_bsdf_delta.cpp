@@ -288,3 +288,103 @@ TEST_CASE("cross-material lobe matching goes by identity") {
         CHECK(is_zero(eval(mirror, wo, d.wi, d.lobe, d.eta)));
     }
 }
+
+TEST_CASE("thin dielectric: R' = 2R / (1 + R) reflected, T' = 1 - R' passed straight on") {
+    const Material m = thin_dielectric_material(1.5f);
+    for (float c : kCosines) {
+        float3 wo = spherical_direction(c, 0.4f);
+        float R = fr_dielectric(std::fabs(c), 1.5f);
+        float Rp = R + (1 - R) * (1 - R) * R / (1 - R * R); // the series, pbrt-v4's form
+        INFO("cos_o " << c << " R " << R << " R' " << Rp);
+        int reflected = 0;
+        const int grid = 1000;
+        for (int i = 0; i < grid; ++i) {
+            BsdfSample s;
+            REQUIRE(bsdf_sample(&m, wo, (i + 0.5f) / grid, make_float2(0.3f, 0.6f), &s));
+            CHECK(s.f.n == 1);
+            CHECK(s.pdf.n == 1);
+            if (s.lobe == MLT_LOBE_REFLECT) {
+                ++reflected;
+                CHECK(same_bits(s.wi, make_float3(-wo.x, -wo.y, wo.z)));
+                CHECK(s.pdf.v == Approx(Rp).epsilon(1e-5));
+                CHECK(s.f.v.x * std::fabs(s.wi.z) == Approx(Rp).epsilon(1e-5));
+            } else {
+                REQUIRE(s.lobe == MLT_LOBE_PASS);
+                CHECK(same_bits(s.wi, -wo));
+                CHECK(s.pdf.v == Approx(1 - Rp).epsilon(1e-5));
+                // No radiance scaling: the two refractions cancel.
+                CHECK(s.f.v.x * std::fabs(s.wi.z) == Approx(1 - Rp).epsilon(1e-5));
+            }
+        }
+        CHECK(std::fabs(reflected - Rp * grid) <= 1.0f);
+    }
+}
+
+TEST_CASE("layered materials: delta lobes and their weights") {
+    const float3 wo = spherical_direction(0.7f, 0.8f);
+    const float3 reflected = make_float3(-wo.x, -wo.y, wo.z);
+    const float F = fr_dielectric(0.7f, 1.5f);
+    SECTION("smooth coat over diffuse: weight F_o, probability = its share of the albedo") {
+        const Material m = coated_diffuse_material(make_float3(0.5f, 0.5f, 0.5f), 1.5f, 0, 0);
+        CHECK(bsdf_has_nondelta(&m));
+        Eval e = eval(m, wo, reflected, MLT_LOBE_REFLECT, 0.0f);
+        REQUIRE(e.f.n == 1);
+        CHECK(e.f.v.x * wo.z == Approx(F).epsilon(1e-6));
+        float ri = 1 - (1 - fr_dielectric_hemispherical(1.5f)) / 2.25f;
+        float base = (1 - F) * 0.5f * (1 - ri) / (1 - 0.5f * ri);
+        CHECK(e.pdf.v == Approx(F / (F + base)).epsilon(1e-5));
+        // The same direction without the lobe identity is the diffuse part alone (n = 0).
+        Eval d = eval(m, wo, reflected, MLT_LOBE_NONE, 0.0f);
+        CHECK(d.f.n == 0);
+        CHECK(d.pdf.v == Approx((1 - e.pdf.v) * wo.z / 3.14159265f).epsilon(1e-5));
+    }
+    SECTION("smooth coat over smooth conductor: one lobe, F + T^2 R_c / (1 - F R_c)") {
+        const float3 n = make_float3(0.27f, 0.95f, 1.16f), k = make_float3(3.61f, 2.58f, 2.40f);
+        const Material m = coated_conductor_material(1.5f, 0, 0, 0, 0, n, k);
+        CHECK(bsdf_is_pure_delta(&m));
+        float sin_t = std::sqrt(1 - 0.49f) / 1.5f, cos_t = std::sqrt(1 - sin_t * sin_t);
+        float Rc = fr_complex(cos_t, n.x / 1.5f, k.x / 1.5f);
+        Eval e = eval(m, wo, reflected, MLT_LOBE_REFLECT, 0.0f);
+        REQUIRE(e.f.n == 1);
+        CHECK(e.pdf.v == 1.0f);
+        CHECK(e.f.v.x * wo.z == Approx(F + (1 - F) * (1 - F) * Rc / (1 - F * Rc)).epsilon(1e-5));
+        CHECK(is_zero(eval(m, wo, reflected, MLT_LOBE_NONE, 0.0f)));
+    }
+    SECTION("which parts are delta") {
+        CHECK(bsdf_has_nondelta(&static_cast<const Material&>(coated_copper_material(0, 0.2f))));
+        CHECK(bsdf_has_nondelta(&static_cast<const Material&>(coated_copper_material(0.2f, 0))));
+        CHECK(bsdf_is_pure_delta(&static_cast<const Material&>(thin_dielectric_material(1.5f))));
+        const Material dt =
+            diffuse_transmission_material(make_float3(1, 1, 1), make_float3(0, 0, 0));
+        CHECK(bsdf_has_nondelta(&dt));
+    }
+}
+
+TEST_CASE("new materials match existing lobe identities") {
+    const float3 wo = spherical_direction(0.6f, 1.2f);
+    const Material pass = interface_material();
+    const Material thin = thin_dielectric_material(1.5f);
+    const Material mirror = mirror_material(make_float3(0.8f, 0.8f, 0.8f));
+    const Material coated = coated_diffuse_material(make_float3(0.4f, 0.5f, 0.6f), 1.5f, 0, 0);
+    const Material rough_coat =
+        coated_diffuse_material(make_float3(0.4f, 0.5f, 0.6f), 1.5f, 0.3f, 0.3f);
+    // PASS is shared by the interface and the thin slab, both ways.
+    BsdfSample s;
+    REQUIRE(bsdf_sample(&thin, wo, 0.99f, make_float2(0.5f, 0.5f), &s));
+    REQUIRE(s.lobe == MLT_LOBE_PASS);
+    CHECK(eval(pass, wo, s.wi, s.lobe, s.eta).f.n == 1);
+    REQUIRE(bsdf_sample(&pass, wo, 0.5f, make_float2(0.5f, 0.5f), &s));
+    CHECK(eval(thin, wo, s.wi, s.lobe, s.eta).f.n == 1);
+    // A mirror-traced direction is the smooth coat's delta lobe (n = 1) and an ordinary direction
+    // for a rough coat (n = 0, finite).
+    REQUIRE(bsdf_sample(&mirror, wo, 0.5f, make_float2(0.5f, 0.5f), &s));
+    CHECK(eval(coated, wo, s.wi, s.lobe, s.eta).f.n == 1);
+    Eval r = eval(rough_coat, wo, s.wi, s.lobe, s.eta);
+    CHECK(r.f.n == 0);
+    CHECK(r.pdf.v > 0.0f);
+    // The smooth coat's diffuse samples mean nothing to the mirror.
+    REQUIRE(bsdf_sample(&coated, wo, 0.999f, make_float2(0.3f, 0.7f), &s));
+    REQUIRE(s.lobe == MLT_LOBE_NONE);
+    CHECK(is_zero(eval(mirror, wo, s.wi, s.lobe, s.eta)));
+    CHECK(is_zero(eval(thin, wo, s.wi, s.lobe, s.eta)));
+}

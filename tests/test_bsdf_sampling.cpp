@@ -60,6 +60,37 @@ std::vector<BsdfCase> sampling_cases() {
     for (float c : {0.6f, -0.7f})
         cases.push_back({case_name("dielectric eta 0.75", 0.25f, 0.25f, c),
                          dielectric_material(0.75f, 0.25f, 0.25f), spherical_direction(c, phi_o)});
+    // Layered materials (bsdf_coated.h): rough coats (two non-delta lobes), and smooth coats or
+    // bases, whose delta samples fall into the "no direction" cell with their claimed mass.
+    const float3 rho = make_float3(0.8f, 0.5f, 0.2f);
+    const float calphas[][2] = {{0.0f, 0.0f}, {0.1f, 0.1f}, {0.4f, 0.4f}, {0.15f, 0.5f}};
+    for (const auto& a : calphas)
+        for (float c : {0.9f, 0.3f, -0.6f})
+            cases.push_back({case_name("coated diffuse", a[0], a[1], c),
+                             coated_diffuse_material(rho, 1.5f, a[0], a[1]),
+                             spherical_direction(c, phi_o)});
+    cases.push_back({case_name("plastic (tint 0.25, black base)", 0.3f, 0.3f, 0.5f),
+                     coated_diffuse_material(make_float3(0.0f, 0.0f, 0.0f), 1.5f, 0.3f, 0.3f,
+                                             make_float3(0.25f, 0.25f, 0.25f)),
+                     spherical_direction(0.5f, phi_o)});
+    const float coat_base[][2] = {{0.2f, 0.3f}, {0.5f, 0.1f}, {0.0f, 0.3f}, {0.3f, 0.0f}};
+    for (const auto& a : coat_base)
+        for (float c : {0.9f, 0.3f, -0.6f}) {
+            std::ostringstream name;
+            name << "coated conductor coat " << a[0] << " base " << a[1] << " cos_o " << c;
+            cases.push_back(
+                {name.str(), coated_copper_material(a[0], a[1]), spherical_direction(c, phi_o)});
+        }
+    cases.push_back(
+        {"coated conductor eta 1.2 coat 0.25 base (0.1, 0.5) cos_o 0.5",
+         coated_conductor_material(1.2f, 0.25f, 0.25f, 0.1f, 0.5f, make_float3(0.2f, 0.9f, 1.1f),
+                                   make_float3(3.9f, 2.4f, 2.1f)),
+         spherical_direction(0.5f, phi_o)});
+    for (float c : {0.7f, -0.3f})
+        cases.push_back({case_name("diffuse transmission", 0.0f, 0.0f, c),
+                         diffuse_transmission_material(make_float3(0.3f, 0.5f, 0.2f),
+                                                       make_float3(0.6f, 0.2f, 0.4f)),
+                         spherical_direction(c, phi_o)});
     return cases;
 }
 
@@ -68,6 +99,7 @@ stats::DirectionSampler bsdf_sampler(const Material& m, float3 wo, std::mt19937&
         BsdfSample s;
         float u_lobe = uniform01(rng);
         if (!bsdf_sample(&m, wo, u_lobe, uniform2(rng), &s)) return false;
+        if (s.pdf.n > 0) return false; // a delta lobe: no density, counted with the failures
         *w = s.wi;
         return true;
     };
@@ -133,6 +165,32 @@ TEST_CASE("the chi-square test rejects wrong pdfs") {
         float3 wo = spherical_direction(0.8f, 0.0f);
         auto uniform = [](float3 w) { return w.z > 0.0f ? 0.5 / 3.14159265358979 : 0.0; };
         SphereChi2 r = stats::sphere_chi2_test(grid, bsdf_sampler(m, wo, rng), uniform, kSamples);
+        INFO("p " << r.chi2.p_value);
+        CHECK(r.chi2.p_value < alpha);
+    }
+    SECTION("coated diffuse whose coat is claimed 10% rougher") {
+        const float3 rho = make_float3(0.5f, 0.5f, 0.5f);
+        Material m = coated_diffuse_material(rho, 1.5f, 0.2f, 0.2f),
+                 wrong = coated_diffuse_material(rho, 1.5f, 0.22f, 0.22f);
+        float3 wo = spherical_direction(0.3f, 0.7f);
+        SphereChi2 r =
+            stats::sphere_chi2_test(grid, bsdf_sampler(m, wo, rng), bsdf_pdf(wrong, wo), kSamples);
+        INFO("p " << r.chi2.p_value);
+        CHECK(r.chi2.p_value < alpha);
+    }
+    SECTION("coated conductor base without the exit refraction's Jacobian") {
+        // Scaling the pdf by 1 / (eta^2 c_i' / c_i) removes the Jacobian from the base lobe (the
+        // coat is smooth, so the whole non-delta pdf is the base's).
+        Material m = coated_copper_material(0.0f, 0.3f);
+        float3 wo = spherical_direction(0.8f, 0.7f);
+        stats::DirectionPdf right = bsdf_pdf(m, wo);
+        auto no_jacobian = [&](float3 w) {
+            if (w.z <= 0.0f) return 0.0;
+            double s2 = (1.0 - w.z * w.z) / 2.25, ci = std::sqrt(1.0 - s2);
+            return right(w) * 2.25 * ci / w.z;
+        };
+        SphereChi2 r =
+            stats::sphere_chi2_test(grid, bsdf_sampler(m, wo, rng), no_jacobian, kSamples);
         INFO("p " << r.chi2.p_value);
         CHECK(r.chi2.p_value < alpha);
     }
@@ -227,6 +285,15 @@ TEST_CASE("bsdf_sample and bsdf_eval agree on every sample, for every material t
         dielectric_material(0.75f, 0.0f, 0.0f), // smooth, interior less dense
         mirror_material(make_float3(0.9f, 0.8f, 0.7f)),
         interface_material(),
+        coated_diffuse_material(make_float3(0.7f, 0.4f, 0.1f), 1.5f, 0.0f, 0.0f), // delta + diffuse
+        coated_diffuse_material(make_float3(0.7f, 0.4f, 0.1f), 1.5f, 0.2f, 0.45f),
+        coated_copper_material(0.0f, 0.0f), // one delta lobe
+        coated_copper_material(0.0f, 0.3f), // delta coat, rough base
+        coated_copper_material(0.3f, 0.0f), // rough coat, delta base
+        coated_copper_material(0.3f, 0.2f),
+        thin_dielectric_material(1.5f),
+        thin_dielectric_material(0.75f),
+        diffuse_transmission_material(make_float3(0.2f, 0.5f, 0.8f), make_float3(0.5f, 0.4f, 0.1f)),
     };
     std::mt19937 rng(4242);
     for (const Material& m : materials) {
@@ -248,8 +315,9 @@ TEST_CASE("bsdf_sample and bsdf_eval agree on every sample, for every material t
             REQUIRE(std::isfinite(s.pdf.v));
             REQUIRE(s.pdf.v > 0.0f);
             CHECK(std::fabs(length(s.wi) - 1.0f) < 1e-5f);
-            CHECK(s.pdf.n == delta);
-            CHECK((s.lobe == MLT_LOBE_NONE) == !delta);
+            // A delta lobe is named and counted; a pure-delta material samples nothing else.
+            CHECK(s.pdf.n == (s.lobe != MLT_LOBE_NONE ? 1 : 0));
+            if (delta) CHECK(s.lobe != MLT_LOBE_NONE);
             CHECK(s.eta == (s.lobe == MLT_LOBE_REFRACT ? m.eta : 0.0f));
             DualRGB f;
             DualF pdf;
@@ -276,15 +344,29 @@ TEST_CASE("no NaN or infinity at grazing angles, at u = 0 and u just below 1") {
                                spherical_direction(1e-7f, 2.0f),
                                spherical_direction(-1e-7f, 4.0f),
                                spherical_direction(0.5f, 0.0f)};
-    std::vector<Material> materials = {diffuse_material(make_float3(0.5f, 0.5f, 0.5f)),
-                                       copper_material(0.01f, 0.8f),
-                                       copper_material(0.0f, 0.0f),
-                                       dielectric_material(1.5f, 0.002f, 0.002f),
-                                       dielectric_material(1.5f, 0.9f, 0.9f),
-                                       dielectric_material(1.5f, 0.0f, 0.0f),
-                                       dielectric_material(0.75f, 0.3f, 0.3f),
-                                       mirror_material(make_float3(1, 1, 1)),
-                                       interface_material()};
+    std::vector<Material> materials = {
+        diffuse_material(make_float3(0.5f, 0.5f, 0.5f)),
+        copper_material(0.01f, 0.8f),
+        copper_material(0.0f, 0.0f),
+        dielectric_material(1.5f, 0.002f, 0.002f),
+        dielectric_material(1.5f, 0.9f, 0.9f),
+        dielectric_material(1.5f, 0.0f, 0.0f),
+        dielectric_material(0.75f, 0.3f, 0.3f),
+        mirror_material(make_float3(1, 1, 1)),
+        interface_material(),
+        coated_diffuse_material(make_float3(1, 1, 1), 1.5f, 0, 0),
+        coated_diffuse_material(make_float3(1, 1, 1), 1.5f, 0.002f, 0.9f),
+        coated_diffuse_material(make_float3(0.5f, 0.5f, 0.5f), 1.0f, 0.3f, 0.3f),
+        coated_copper_material(0, 0),
+        coated_copper_material(0, 0.8f),
+        coated_copper_material(0.9f, 0),
+        coated_conductor_material(0.75f, 0.3f, 0.3f, 0.3f, 0.3f, make_float3(1, 1, 1),
+                                  make_float3(2, 2, 2)),
+        coated_white_conductor_material(0.002f, 0.002f),
+        thin_dielectric_material(1.5f),
+        thin_dielectric_material(1.0f),
+        diffuse_transmission_material(make_float3(0, 0, 0), make_float3(0, 0, 0)),
+        diffuse_transmission_material(make_float3(1, 1, 1), make_float3(0, 0, 0))};
     auto finite3 = [](float3 v) {
         return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
     };

@@ -4,15 +4,19 @@
 // z-tested against the expected value with its own variance-of-the-mean estimate, with a Šidák
 // correction over the pixels tested.
 #include "kernels/shared/camera.h"
+#include "meshio/image_io.h"
 #include "render_harness.h"
+#include "run_cli.h"
 #include "stats.h"
 
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace mltedit;
+using mltedit::test::TempDir;
 
 namespace {
 
@@ -203,5 +207,154 @@ Shape "trianglemesh" "point3 P" [ -50 0 -50  50 0 -50  50 0 50  -50 0 50 ]
     int tested = 0;
     int failures = z_test_pixels(img, expected, 0.01, &tested);
     CHECK(tested == img.width * img.height);
+    CHECK(failures == 0);
+}
+
+TEST_CASE("a diffuse plane under a spot light matches pbrt-v4's smoothstep falloff",
+          "[render][analytic][spot]") {
+    // The spot at height h points straight down; at a plane point at angle theta from the axis
+    // (cos theta = h / d) the radiance is rho / pi * I * smoothstep(cos theta, cos 30, cos 20)
+    // * cos(theta) / d^2 = rho I h s / (pi d^3).
+    const double rho = 0.6, I = 4, h = 1.2;
+    std::string scene = fmt::format(R"(
+Film "rgb" "integer xresolution" [ 24 ] "integer yresolution" [ 24 ]
+LookAt 0.2 3 -0.1  0 0 0  0 0 1
+Camera "perspective" "float fov" [ 60 ]
+Integrator "path" "integer maxdepth" [ 1 ]
+WorldBegin
+LightSource "spot" "rgb I" [ {0} {0} {0} ] "point3 from" [ 0 {1} 0 ] "point3 to" [ 0 0 0 ]
+    "float coneangle" 30 "float conedelta" 10
+Material "diffuse" "rgb reflectance" [ {2} {2} {2} ]
+Shape "trianglemesh" "point3 P" [ -50 0 -50  50 0 -50  50 0 50  -50 0 50 ]
+      "integer indices" [ 0 1 2  0 2 3 ]
+)",
+                                    I, h, rho);
+    SceneDesc desc = load_scene_from_string(scene, "spot", ".");
+    RenderedImage img = test::render_desc(desc, 128, 5);
+    REQUIRE(img.nonfinite_samples == 0);
+    SceneInfo info{};
+    setup_camera(desc.camera, desc.width, desc.height, info);
+    const double cos_outer = std::cos(30 * M_PI / 180), cos_inner = std::cos(20 * M_PI / 180);
+    auto smooth = [&](double c) {
+        double t = std::clamp((c - cos_outer) / (cos_inner - cos_outer), 0.0, 1.0);
+        return t * t * (3 - 2 * t);
+    };
+    int lit = 0;
+    auto expected = [&](int x, int y, int) {
+        const int n = 32;
+        double sum = 0;
+        for (int j = 0; j < n; ++j) {
+            for (int i = 0; i < n; ++i) {
+                Ray r = camera_ray(&info, make_float2(x + (i + 0.5f) / n, y + (j + 0.5f) / n));
+                if (r.d.y >= 0) return std::nan("");
+                double t = -r.o.y / r.d.y;
+                double px = r.o.x + t * r.d.x, pz = r.o.z + t * r.d.z;
+                double d2 = px * px + h * h + pz * pz, d = std::sqrt(d2);
+                sum += rho * I * h * smooth(h / d) / (M_PI * d2 * d);
+            }
+        }
+        if (sum > 0) ++lit;
+        return sum / (n * n);
+    };
+    int tested = 0;
+    int failures = z_test_pixels(img, expected, 0.01, &tested);
+    CHECK(tested == img.width * img.height);
+    CHECK(lit > 50);                         // the cone is in view...
+    CHECK(lit < 3 * img.width * img.height); // ...and so is the dark outside (3 channels)
+    CHECK(failures == 0);
+}
+
+namespace {
+
+// Writes a constant w x h EXR environment map of value v.
+std::string constant_map(const TempDir& dir, const std::string& name, int w, int h, float v) {
+    Image map;
+    map.width = w, map.height = h;
+    map.layers.push_back(ImageLayer{"", std::vector<float>(size_t(3) * w * h, v)});
+    write_exr(dir.str(name), map);
+    return dir.str(name);
+}
+
+} // namespace
+
+TEST_CASE("furnace under constant environment maps (equal-area EXR, lat-long EXR)",
+          "[render][furnace][envmap]") {
+    TempDir dir;
+    constant_map(dir, "square.exr", 16, 16, 0.8f);
+    constant_map(dir, "latlong.exr", 32, 16, 0.8f);
+    for (const char* file : {"square.exr", "latlong.exr"}) {
+        INFO(file);
+        // An albedo-1 sphere under L = 0.8 everywhere vanishes: every pixel is 0.8.
+        std::string scene = std::string(kFurnaceCamera) +
+                            fmt::format("AttributeBegin\nRotate 40 1 0.5 0\n"
+                                        "LightSource \"infinite\" \"string filename\" \"{}\"\n"
+                                        "AttributeEnd\n"
+                                        "Material \"diffuse\" \"rgb reflectance\" [ 1 1 1 ]\n"
+                                        "Shape \"sphere\" \"float radius\" [ 1 ]\n",
+                                        dir.str(file));
+        RenderedImage img = test::render_text(scene, 64, 6);
+        REQUIRE(img.nonfinite_samples == 0);
+        CHECK(z_test_pixels(
+                  img, [](int, int, int) { return 0.8; }, 0.01) == 0);
+    }
+}
+
+TEST_CASE("a diffuse sphere under a lat-long sky (upper hemisphere lit) matches the closed form",
+          "[render][analytic][envmap]") {
+    // A 16 x 8 lat-long map whose rows 0-3 (theta < pi / 2) hold L and rows 4-7 zero; Rotate -90
+    // about x puts the map's +z at world +y. A convex sphere of albedo rho sees no other surface,
+    // so at normal n it shows rho L (1 + n_y) / 2 (irradiance of a uniform hemisphere on a tilted
+    // plane), and the background shows L above the horizon, 0 below. This exercises the map's
+    // importance sampling and the MIS of escaped rays against it.
+    TempDir dir;
+    const float L = 1.5f;
+    const double rho = 0.7;
+    Image map;
+    map.width = 16, map.height = 8;
+    map.layers.push_back(ImageLayer{"", std::vector<float>(16 * 8 * 3, 0.0f)});
+    for (size_t i = 0; i < 16 * 4 * 3; ++i)
+        map.layers[0].rgb[i] = L;
+    write_exr(dir.str("sky.exr"), map);
+    std::string scene = std::string(kFurnaceCamera) +
+                        fmt::format("AttributeBegin\nRotate -90 1 0 0\n"
+                                    "LightSource \"infinite\" \"string filename\" \"{}\"\n"
+                                    "AttributeEnd\n"
+                                    "Material \"diffuse\" \"rgb reflectance\" [ {} {} {} ]\n"
+                                    "Shape \"sphere\" \"float radius\" [ 1 ]\n",
+                                    dir.str("sky.exr"), rho, rho, rho);
+    SceneDesc desc = load_scene_from_string(scene, "sky", ".");
+    RenderedImage img = test::render_desc(desc, 256, 7);
+    REQUIRE(img.nonfinite_samples == 0);
+    SceneInfo info = furnace_info();
+    // The pixel average by a 16 x 16 midpoint rule through the kernel's camera; pixels whose
+    // footprint mixes sphere and background, or sky and ground, are not tested (the integrand
+    // jumps there).
+    auto expected = [&](int x, int y, int) {
+        const int n = 16;
+        double sum = 0;
+        int hits = 0, sky = 0;
+        for (int j = 0; j < n; ++j) {
+            for (int i = 0; i < n; ++i) {
+                Ray r = camera_ray(&info, make_float2(x + (i + 0.5f) / n, y + (j + 0.5f) / n));
+                double b = dot(r.o, r.d), c = dot(r.o, r.o) - 1.0;
+                double disc = b * b - c;
+                if (disc > 0) {
+                    double t = -b - std::sqrt(disc);
+                    double ny = r.o.y + t * r.d.y; // the unit sphere's normal is the point
+                    sum += rho * L * (1 + ny) / 2;
+                    ++hits;
+                } else {
+                    sky += r.d.y > 0;
+                }
+            }
+        }
+        int all = n * n;
+        if (hits == all) return sum / all;
+        if (hits == 0 && (sky == 0 || sky == all)) return sky ? double(L) : 0.0;
+        return std::nan("");
+    };
+    int tested = 0;
+    int failures = z_test_pixels(img, expected, 0.01, &tested);
+    CHECK(tested > 300);
     CHECK(failures == 0);
 }

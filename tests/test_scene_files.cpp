@@ -2,6 +2,7 @@
 //
 // The shared scenes live outside the repository (MLTEDIT_SHARED_SCENES); tests that need them
 // are skipped with a message when the folder is missing.
+#include "support/render_harness.h"
 #include "support/scene_text.h"
 
 #include <algorithm>
@@ -29,22 +30,6 @@ std::string read_file(const std::string& path) {
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
-}
-
-// 1-based line and column of the first occurrence of `needle` in `text`.
-std::pair<int, int> position_of(const std::string& text, const std::string& needle) {
-    size_t at = text.find(needle);
-    REQUIRE(at != std::string::npos);
-    int line = 1, column = 1;
-    for (size_t i = 0; i < at; ++i) {
-        if (text[i] == '\n') {
-            ++line;
-            column = 1;
-        } else {
-            ++column;
-        }
-    }
-    return {line, column};
 }
 
 struct PlyCounts {
@@ -173,26 +158,12 @@ TEST_CASE("shared veach-mis/scene-v4.pbrt loads", "[scenes]") {
     CHECK(s.meshes.size() == 6);
 }
 
-TEST_CASE("shared coffee/scene-v4.pbrt: coateddiffuse fails, lenient loads its PLY meshes",
+TEST_CASE("shared coffee/scene-v4.pbrt loads without --lenient, with its PLY meshes, and renders",
           "[scenes]") {
     if (!shared_available()) return;
     const std::string path = kShared + "/coffee/scene-v4.pbrt";
     const std::string text = read_file(path);
-    auto [line, column] = position_of(text, "\"string type\" [ \"coateddiffuse\" ]");
-    try {
-        load_scene(path);
-        FAIL("coffee should need --lenient");
-    } catch (const SceneError& e) {
-        CHECK(e.loc.line == line);
-        CHECK(e.loc.column == column);
-        std::string what = e.what();
-        CHECK(what.find("material type \"coateddiffuse\"") != std::string::npos);
-        CHECK(what.find("supported: diffuse, conductor, dielectric") != std::string::npos);
-    }
-
-    LoadOptions lenient;
-    lenient.lenient = true;
-    SceneDesc s = load_scene(path, lenient);
+    SceneDesc s = load_scene(path);
     // The PLY shapes come first, in file order; the three emitters are inline quads.
     std::vector<std::string> plys;
     std::regex ply_name("\"(models/Mesh[0-9]+\\.ply)\"");
@@ -223,10 +194,33 @@ TEST_CASE("shared coffee/scene-v4.pbrt: coateddiffuse fails, lenient loads its P
     CHECK(glass.type == MLT_MAT_DIELECTRIC);
     CHECK(glass.eta == 1.5f);
     CHECK(s.area_lights.size() == 3);
-    int substituted = 0;
+    // The three coateddiffuse materials, as written: remaproughness false keeps alpha = roughness.
+    const Material& orange = s.materials[s.named_materials.at("Plastic_Orange")];
+    CHECK(orange.type == MLT_MAT_COATED_DIFFUSE);
+    CHECK(orange.reflectance[1] == Approx(0.378676f));
+    CHECK(orange.alpha_x == 0.001f);
+    CHECK(orange.eta == 1.5f);
+    const Material& black = s.materials[s.named_materials.at("Plastic_Black")];
+    CHECK(black.type == MLT_MAT_COATED_DIFFUSE);
+    CHECK(black.alpha_y == 0.1f);
+    CHECK(s.materials[s.named_materials.at("Floor")].type == MLT_MAT_COATED_DIFFUSE);
     for (const std::string& w : s.warnings)
-        substituted += w.find("coateddiffuse") != std::string::npos;
-    CHECK(substituted == 3);
+        CHECK(w.find("material") == std::string::npos); // nothing substituted
+
+    // 4 spp at 64x64 (maxdepth as the file: 17): finite everywhere and not black.
+    SceneOverrides small;
+    small.width = 64;
+    small.height = 64;
+    RenderedImage img = test::render_desc(s, 4, 7, small);
+    REQUIRE(img.mean.size() >= size_t(64 * 64 * 3));
+    double sum = 0.0;
+    size_t nonfinite = 0;
+    for (float v : img.mean) {
+        nonfinite += !std::isfinite(v);
+        sum += std::isfinite(v) ? v : 0.0;
+    }
+    CHECK(nonfinite == 0);
+    CHECK(sum > 0.0);
 }
 
 TEST_CASE("bundled scenes/cornell-box/scene.pbrt", "[scenes]") {

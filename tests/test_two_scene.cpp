@@ -4,7 +4,10 @@
 // (which checks the four-technique weights and the |R| = 2 factor of b), and an edit that changes
 // nothing must give exactly zero.
 #include "block_test.h"
+#include "bsdf_cases.h"
+#include "meshio/edit.h"
 #include "render_harness.h"
+#include "scene_text.h"
 
 #include <catch2/catch.hpp>
 
@@ -154,5 +157,104 @@ TEST_CASE("the two-scene chain's h and f shares reproduce PT(S) and PT(T)", "[tw
             test::image_mean_t_test(*batches, ref->mean, ref->variance, 0.01);
         INFO(mean.first_failure);
         CHECK(mean.failures == 0);
+    }
+}
+
+namespace {
+
+// Appends `m` to the material table (no shape uses it yet) and returns its index.
+uint append_material(SceneDesc& s, const Material& m) {
+    s.materials.push_back(m);
+    s.material_names.push_back("");
+    s.material_locs.push_back(SourceLoc{});
+    return uint(s.materials.size() - 1);
+}
+
+Material mix_of(uint a, uint b, float amount) {
+    Material m{};
+    m.type = MLT_MAT_MIX;
+    m.mix_a = a;
+    m.mix_b = b;
+    m.mix_amount = amount;
+    return m;
+}
+
+} // namespace
+
+TEST_CASE("the two-scene difference equals PT(T) - PT(S) for the layered, thin, translucent and "
+          "mix materials",
+          "[two-scene]") {
+    using namespace mltedit::test;
+    SceneDesc s = cornell_box();
+    struct Case {
+        std::string name;
+        SceneDesc source, target;
+    };
+    std::vector<Case> cases;
+    // An edit file, parsed as a user writes it: the tall box becomes coffee's smooth-coated floor.
+    mltedit_test::TempDir dir;
+    std::string edit = dir.write("coated.pbrt", "MakeNamedMaterial \"TallBox\"\n"
+                                                "  \"string type\" [ \"coateddiffuse\" ]\n"
+                                                "  \"rgb reflectance\" [ 0.7 0.3 0.1 ]\n"
+                                                "  \"float roughness\" [ 0.001 ]\n"
+                                                "  \"bool remaproughness\" [ false ]\n");
+    SceneDesc coated = apply_edit(s, edit);
+    REQUIRE(edited_material_names(s, coated) == std::vector<std::string>{"TallBox"});
+    REQUIRE(coated.materials[coated.named_materials.at("TallBox")].type == MLT_MAT_COATED_DIFFUSE);
+    cases.push_back(
+        {"diffuse -> smooth coateddiffuse (edit file; delta + diffuse lobes)", s, coated});
+    cases.push_back(
+        {"diffuse -> rough plastic (tinted coat)", s,
+         with_material(s, "ShortBox",
+                       coated_diffuse_material(make_float3(0.2f, 0.6f, 0.3f), 1.5f, 0.3f, 0.3f,
+                                               make_float3(0.5f, 0.5f, 0.5f)))});
+    cases.push_back({"diffuse -> coated conductor (rough coat, rough base)", s,
+                     with_material(s, "TallBox", coated_copper_material(0.1f, 0.3f))});
+    cases.push_back({"diffuse -> coated conductor (smooth coat, smooth base: pure delta)", s,
+                     with_material(s, "TallBox", coated_copper_material(0.0f, 0.0f))});
+    cases.push_back({"diffuse -> thin dielectric (reflect and pass)", s,
+                     with_material(s, "ShortBox", thin_dielectric_material(1.5f))});
+    cases.push_back({"diffuse -> diffuse transmission", s,
+                     with_material(s, "ShortBox",
+                                   diffuse_transmission_material(make_float3(0.3f, 0.5f, 0.3f),
+                                                                 make_float3(0.4f, 0.2f, 0.2f)))});
+    {
+        // The tall box becomes a mix of gold and a coated diffuse (both appended to both tables).
+        SceneDesc src = s;
+        uint gold = append_material(src, conductor(0.2f));
+        uint plastic = append_material(
+            src, coated_diffuse_material(make_float3(0.1f, 0.2f, 0.8f), 1.5f, 0.0f, 0.0f));
+        cases.push_back({"diffuse -> mix(gold, smooth coateddiffuse, 0.3)", src,
+                         with_material(src, "TallBox", mix_of(gold, plastic, 0.3f))});
+        // A mix whose material is edited (the mix itself is not): S and T resolve their own
+        // tables at every hit, and the edited child is evaluated in both.
+        SceneDesc mixed = with_material(src, "TallBox", mix_of(gold, plastic, 0.5f));
+        SceneDesc child = mixed;
+        child.materials[plastic] = diffuse(0.9f, 0.9f, 0.1f);
+        cases.push_back(
+            {"mix(gold, coated) -> mix(gold, yellow diffuse): only a child edited", mixed, child});
+    }
+    uint32_t seed = 60;
+    for (const Case& c : cases) {
+        INFO(c.name);
+        std::vector<float> ref_mean, ref_var;
+        reference_difference(c.source, c.target, ref_mean, ref_var);
+        MltResult d = test::mlt_desc(c.source, &c.target,
+                                     chain_options(MLT_TARGET_DIFFERENCE, seed++), small());
+        CHECK(d.stats.counts[MLT_STAT_NONFINITE] == 0);
+        CHECK(d.stats.counts[MLT_STAT_CLAMPED] == 0);
+        test::BlockTestResult blocks =
+            test::block_t_test(d.film_a, ref_mean, ref_var, 32, 32, 8, 0.01);
+        INFO(blocks.first_failure);
+        CHECK(blocks.tested > 0);
+        CHECK(blocks.failures == 0);
+        test::BlockTestResult mean = test::image_mean_t_test(d.film_a, ref_mean, ref_var, 0.01);
+        INFO(mean.first_failure);
+        CHECK(mean.failures == 0);
+        // The edit changes the image (a test that the edit reaches the kernels at all).
+        double sum = 0.0;
+        for (float v : ref_mean)
+            sum += std::fabs(v);
+        CHECK(sum > 0.0);
     }
 }

@@ -15,13 +15,21 @@
 // bsdf_sample computes only the direction and the lobe itself; its f and pdf come from bsdf_eval,
 // so the invariant "bsdf_eval(m, wo, s.wi, s.lobe, s.eta) reproduces s.f and s.pdf" holds to the
 // bit, and the pdf the path sampler divides by is the one the other scene's MIS weight uses.
+//
+// A material may mix delta and non-delta lobes (a smooth coat over a diffuse base, a rough coat
+// over a smooth conductor): bsdf_has_nondelta is then true, NEE sees the non-delta part only,
+// and a sampled delta lobe gives f = (1, ...) and pdf = (1, its choice probability), the
+// non-delta part adding nothing at n = 0 (dual.h). MLT_MAT_MIX never reaches these functions:
+// the path sampler resolves it first (bsdf_mix.h).
 #ifndef MLTEDIT_BSDF_H
 #define MLTEDIT_BSDF_H
 
+#include "bsdf_coated.h"
 #include "bsdf_conductor.h"
 #include "bsdf_dielectric.h"
 #include "bsdf_diffuse.h"
 #include "bsdf_specular.h"
+#include "bsdf_thin.h"
 #include "dual.h"
 #include "types.h"
 
@@ -29,7 +37,7 @@
 // MLT_LOBE_NONE:    direction not from a delta lobe (non-delta lobe, or light sampling)
 // MLT_LOBE_REFLECT: specular reflection about the shading normal: wi = (-wo.x, -wo.y, wo.z)
 // MLT_LOBE_REFRACT: specular refraction; its identity includes the material's eta
-// MLT_LOBE_PASS:    pass-through: wi = -wo
+// MLT_LOBE_PASS:    pass-through: wi = -wo (interface, thin dielectric)
 #define MLT_LOBE_NONE 0u
 #define MLT_LOBE_REFLECT 1u
 #define MLT_LOBE_REFRACT 2u
@@ -48,10 +56,12 @@ MLT_FN int bsdf_has_nondelta(const Material* m) {
     if (m->type == MLT_MAT_DIFFUSE) return 1;
     if (m->type == MLT_MAT_CONDUCTOR) return !conductor_is_smooth(m);
     if (m->type == MLT_MAT_DIELECTRIC) return !dielectric_is_smooth(m);
-    return 0; // mirror, interface
+    if (m->type == MLT_MAT_COATED_DIFFUSE || m->type == MLT_MAT_DIFFUSE_TRANSMISSION) return 1;
+    if (m->type == MLT_MAT_COATED_CONDUCTOR) return !coat_is_smooth(m) || !coat_base_is_smooth(m);
+    return 0; // mirror, interface, thin dielectric
 }
 
-// Is every lobe a delta lobe?  (== !bsdf_has_nondelta for the current materials)
+// Is every lobe a delta lobe?  (== !bsdf_has_nondelta for every material type)
 MLT_FN int bsdf_is_pure_delta(const Material* m) {
     return !bsdf_has_nondelta(m);
 }
@@ -69,6 +79,12 @@ MLT_FN void bsdf_eval_nondelta(const Material* m, float3 wo, float3 wi, float3* 
         float fv;
         dielectric_rough_eval(m, wo, wi, &fv, pdf);
         *f = make_float3(fv, fv, fv);
+    } else if (m->type == MLT_MAT_COATED_DIFFUSE) {
+        coated_diffuse_eval(m, wo, wi, f, pdf);
+    } else if (m->type == MLT_MAT_COATED_CONDUCTOR) {
+        coated_conductor_eval(m, wo, wi, f, pdf);
+    } else if (m->type == MLT_MAT_DIFFUSE_TRANSMISSION) {
+        diffuse_transmission_eval(m, wo, wi, f, pdf);
     }
 }
 
@@ -95,6 +111,14 @@ MLT_FN int bsdf_delta_lobe(const Material* m, float3 wo, uint lobe, float lobe_e
             *prob = R;
             return R > 0.0f;
         }
+        if (m->type == MLT_MAT_THIN_DIELECTRIC) {
+            float R = thin_dielectric_reflectance(m, wo);
+            *weight = make_float3(R, R, R);
+            *prob = R;
+            return R > 0.0f;
+        }
+        if (m->type == MLT_MAT_COATED_DIFFUSE) return coated_diffuse_delta(m, wo, weight, prob);
+        if (m->type == MLT_MAT_COATED_CONDUCTOR) return coated_conductor_delta(m, wo, weight, prob);
         return 0;
     }
     if (lobe == MLT_LOBE_REFRACT) {
@@ -114,15 +138,22 @@ MLT_FN int bsdf_delta_lobe(const Material* m, float3 wo, uint lobe, float lobe_e
         *weight = make_float3(1.0f, 1.0f, 1.0f);
         return 1;
     }
+    if (lobe == MLT_LOBE_PASS && m->type == MLT_MAT_THIN_DIELECTRIC) {
+        float T = 1.0f - thin_dielectric_reflectance(m, wo);
+        *weight = make_float3(T, T, T);
+        *prob = T;
+        return T > 0.0f;
+    }
     return 0;
 }
 
 // Marginal value and pdf for a given direction. Non-delta lobes are evaluated for (wo, wi) with
 // n = 0. Delta lobes contribute (n = 1, value) only when `lobe` names a delta lobe this material
 // has: REFLECT matches any specular reflection lobe (mirror, smooth conductor, smooth dielectric's
-// reflection); REFRACT matches smooth dielectric refraction only if lobe_eta == m->eta exactly
-// (lobe identity, never a float tolerance on directions); PASS matches interface. Sums follow
-// dual.h (larger n wins).
+// reflection, thin dielectric's reflection, the smooth coat or smooth coated base); REFRACT
+// matches smooth dielectric refraction only if lobe_eta == m->eta exactly (lobe identity, never a
+// float tolerance on directions); PASS matches interface and thin dielectric's pass-through. Sums
+// follow dual.h (larger n wins).
 MLT_FN void bsdf_eval(const Material* m, float3 wo, float3 wi, uint lobe, float lobe_eta,
                       DualRGB* f, DualF* pdf) {
     float3 fv;
@@ -172,6 +203,25 @@ MLT_FN int bsdf_sample_direction(const Material* m, float3 wo, float u_lobe, flo
         *wi = pass_through_dir(wo);
         *lobe = MLT_LOBE_PASS;
         return 1;
+    }
+    if (m->type == MLT_MAT_THIN_DIELECTRIC) {
+        int reflect = u_lobe < thin_dielectric_reflectance(m, wo);
+        *wi = reflect ? specular_reflect_dir(wo) : pass_through_dir(wo);
+        *lobe = reflect ? MLT_LOBE_REFLECT : MLT_LOBE_PASS;
+        return 1;
+    }
+    if (m->type == MLT_MAT_DIFFUSE_TRANSMISSION)
+        return diffuse_transmission_sample(m, wo, u_lobe, u_dir, wi);
+    if (m->type == MLT_MAT_COATED_DIFFUSE || m->type == MLT_MAT_COATED_CONDUCTOR) {
+        int delta = 0;
+        int ok = m->type == MLT_MAT_COATED_DIFFUSE
+                     ? coated_diffuse_sample(m, wo, u_lobe, u_dir, wi, &delta)
+                     : coated_conductor_sample(m, wo, u_lobe, u_dir, wi, &delta);
+        if (ok && delta) {
+            *wi = specular_reflect_dir(wo);
+            *lobe = MLT_LOBE_REFLECT;
+        }
+        return ok;
     }
     return 0;
 }

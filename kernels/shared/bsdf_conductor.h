@@ -31,8 +31,10 @@ MLT_FN float3 conductor_fresnel(const Material* m, float cos_theta_i) {
                           load_float3_private(m->cond_k));
 }
 
-// Value and pdf of the rough lobe; both zero outside its support.
-MLT_FN void conductor_rough_eval(const Material* m, float3 wo, float3 wi, float3* f, float* pdf) {
+// Value and pdf of a rough conductor lobe with distribution g and complex IOR eta + i k; both
+// zero outside its support. Also the base of the coated conductor (bsdf_coated.h).
+MLT_FN void conductor_lobe_eval(Ggx g, float3 eta, float3 k, float3 wo, float3 wi, float3* f,
+                                float* pdf) {
     *f = make_float3(0.0f, 0.0f, 0.0f);
     *pdf = 0.0f;
     if (!same_hemisphere(wo, wi)) return;
@@ -41,21 +43,31 @@ MLT_FN void conductor_rough_eval(const Material* m, float3 wo, float3 wi, float3
     if (dot(h, h) == 0.0f) return;
     float3 wm = normalize(h);
     if (wm.z < 0.0f) wm = -wm;
-    Ggx g = material_ggx(m);
     float cos_om = fabs(dot(wo, wm));
     if (cos_om == 0.0f) return;
-    *f = conductor_fresnel(m, cos_om) * (ggx_d(g, wm) * ggx_g(g, wo, wi) / (4.0f * cos_o * cos_i));
+    *f =
+        fr_complex_rgb(cos_om, eta, k) * (ggx_d(g, wm) * ggx_g(g, wo, wi) / (4.0f * cos_o * cos_i));
     *pdf = ggx_visible_pdf(g, wo, wm) / (4.0f * cos_om);
 }
 
-// Samples wi of the rough lobe; 0 when the reflected direction leaves wo's hemisphere.
-MLT_FN int conductor_rough_sample(const Material* m, float3 wo, float2 u, float3* wi) {
+// Samples wi of a rough lobe with distribution g; 0 when the reflected direction leaves wo's
+// hemisphere.
+MLT_FN int conductor_lobe_sample(Ggx g, float3 wo, float2 u, float3* wi) {
     if (wo.z == 0.0f) return 0;
-    float3 wm = ggx_sample_wm(material_ggx(m), wo, u);
+    float3 wm = ggx_sample_wm(g, wo, u);
     float3 w = reflect_about(wo, wm);
     if (!same_hemisphere(wo, w)) return 0;
     *wi = w;
     return 1;
+}
+
+MLT_FN void conductor_rough_eval(const Material* m, float3 wo, float3 wi, float3* f, float* pdf) {
+    conductor_lobe_eval(material_ggx(m), load_float3_private(m->cond_eta),
+                        load_float3_private(m->cond_k), wo, wi, f, pdf);
+}
+
+MLT_FN int conductor_rough_sample(const Material* m, float3 wo, float2 u, float3* wi) {
+    return conductor_lobe_sample(material_ggx(m), wo, u, wi);
 }
 
 // Weight of the smooth (delta) lobe for wo: the Fresnel reflectance.

@@ -1,9 +1,15 @@
-// bsdf_diffuse.h: the Lambertian BRDF, two-sided. pbrt-v4, "Diffuse Reflection":
-// DiffuseBxDF.
+// bsdf_diffuse.h: the Lambertian BRDF, two-sided, and Lambertian reflection plus transmission.
+// pbrt-v4, "Diffuse Reflection": DiffuseBxDF, and DiffuseTransmissionBxDF.
 //
-// f(wo, wi) = R / pi when wo and wi lie on the same side of the surface, else 0, so the albedo
-// integral of f |cos theta_i| over the hemisphere is R exactly. Directions are sampled with the
-// cosine density on wo's side, which makes the sample weight f |cos| / pdf = R.
+// Diffuse: f(wo, wi) = R / pi when wo and wi lie on the same side of the surface, else 0, so the
+// albedo integral of f |cos theta_i| over the hemisphere is R exactly. Directions are sampled
+// with the cosine density on wo's side, which makes the sample weight f |cos| / pdf = R.
+//
+// Diffuse transmission (pbrt-v4 "diffusetransmission"): f = R / pi on wo's side and T / pi on the
+// other (Material.reflectance and Material.tint, scale applied), albedo R + T (at most 1 only when
+// the scene keeps R + T <= 1; pbrt-v4 clamps each to [0, 1] separately, and so does mltedit).
+// The side is chosen as pbrt-v4 does, reflection with probability p_r = max(R) / (max(R) +
+// max(T)), then a cosine direction on that side: pdf = p_r cos / pi or (1 - p_r) cos / pi.
 #ifndef MLTEDIT_BSDF_DIFFUSE_H
 #define MLTEDIT_BSDF_DIFFUSE_H
 
@@ -25,6 +31,40 @@ MLT_FN int diffuse_sample(float3 wo, float2 u, float3* wi) {
     if (wo.z == 0.0f) return 0;
     float3 w = sample_cosine_hemisphere(u);
     if (wo.z < 0.0f) w.z = -w.z;
+    *wi = w;
+    return 1;
+}
+
+// Probability of sampling the reflection side; negative when R = T = 0 (nothing scatters).
+MLT_FN float diffuse_transmission_reflect_prob(const Material* m) {
+    float r = max_component(load_float3_private(m->reflectance));
+    float t = max_component(load_float3_private(m->tint));
+    return r + t > 0.0f ? r / (r + t) : -1.0f;
+}
+
+MLT_FN void diffuse_transmission_eval(const Material* m, float3 wo, float3 wi, float3* f,
+                                      float* pdf) {
+    *f = make_float3(0.0f, 0.0f, 0.0f);
+    *pdf = 0.0f;
+    float p_r = diffuse_transmission_reflect_prob(m);
+    if (p_r < 0.0f || wo.z == 0.0f || wi.z == 0.0f) return;
+    if (same_hemisphere(wo, wi)) {
+        *f = load_float3_private(m->reflectance) * MLT_INV_PI;
+        *pdf = p_r * cosine_hemisphere_pdf(fabs(wi.z));
+    } else {
+        *f = load_float3_private(m->tint) * MLT_INV_PI;
+        *pdf = (1.0f - p_r) * cosine_hemisphere_pdf(fabs(wi.z));
+    }
+}
+
+// u_lobe < p_r reflects (cosine direction on wo's side), else transmits (the other side).
+MLT_FN int diffuse_transmission_sample(const Material* m, float3 wo, float u_lobe, float2 u,
+                                       float3* wi) {
+    float p_r = diffuse_transmission_reflect_prob(m);
+    if (p_r < 0.0f || wo.z == 0.0f) return 0;
+    float3 w = sample_cosine_hemisphere(u);
+    int reflect = u_lobe < p_r;
+    if ((wo.z < 0.0f) == reflect) w.z = -w.z;
     *wi = w;
     return 1;
 }

@@ -55,6 +55,28 @@ MLT_FN float fr_dielectric(float cos_theta_i, float eta) {
     return 0.5f * (r_parl * r_parl + r_perp * r_perp);
 }
 
+// The cosine-weighted hemispherical reflectance of a dielectric interface seen from outside,
+//   R_e(eta) = int_0^1 F(c, eta) 2 c dc = int_0^1 F(sqrt(x), eta) dx     (x = c^2),
+// the fraction of uniform (Lambertian) incident radiance that the interface reflects. Light
+// arriving from inside sees 1 - R_i = (1 - R_e) / eta^2: F is the same on both sides of a
+// refraction (Stokes) and Snell's law gives eta^2 c_t dc_t = c dc (pbrt-v3, "FresnelMoment1";
+// d'Eon and Irving 2011). For eta < 1 every x < x_c = 1 - eta^2 is totally reflected (F = 1), and
+// above it F depends on sqrt(x - x_c), so the substitution x = x_c + (1 - x_c) t^2 leaves a smooth
+// integrand in t, integrated by Simpson's rule to about 1e-7. The host calls this once per
+// material (Material.coat_re); it is here so that the tests use the very same numbers.
+MLT_FN float fr_dielectric_hemispherical(float eta) {
+    const int n = 128; // even
+    float xc = fmax(0.0f, 1.0f - eta * eta);
+    float sum = 0.0f;
+    for (int i = 0; i <= n; ++i) {
+        float t = (float)i / (float)n;
+        float c = sqrt(xc + (1.0f - xc) * t * t);
+        float w = (i == 0 || i == n) ? 1.0f : ((i & 1) ? 4.0f : 2.0f);
+        sum += w * fr_dielectric(c, eta) * 2.0f * (1.0f - xc) * t;
+    }
+    return xc + sum / (3.0f * (float)n);
+}
+
 // ------------------------------------------------------------------ complex arithmetic (FrComplex)
 // OpenCL C reserves the word "complex", hence the prefix.
 typedef struct {

@@ -6,12 +6,15 @@
 // never realise them and their MIS weight is 1 automatically.
 //
 // Triangles are sampled uniformly by area, spheres by the cone they subtend (see area_light_pdf);
-// the infinite light uniformly over the sphere of directions.
+// the infinite light uniformly over the sphere of directions, or by its environment map's
+// luminance (envmap.h). A spot light is a point light whose intensity falls off with the angle
+// from its axis as pbrt-v4's SpotLight: I smoothstep(cos theta, cos_outer, cos_inner).
 #ifndef MLTEDIT_LIGHTS_H
 #define MLTEDIT_LIGHTS_H
 
 #include "dual.h"
 #include "bvh_traverse.h"
+#include "envmap.h"
 #include "sampling.h"
 #include "scene_view.h"
 #include "surface.h"
@@ -45,8 +48,33 @@ MLT_FN float3 area_light_radiance(const Light* light, float3 ng, float3 w) {
     return load_float3_private(light->L);
 }
 
-MLT_FN float light_pdf_infinite(const Light* light) {
-    return light->select_prob * MLT_INV_4PI;
+// Solid-angle pdf of next-event estimation choosing the infinite light and direction w.
+MLT_FN float light_pdf_infinite(const SceneView* sc, const Light* light, float3 w) {
+    if (light->envmap == 0u) return light->select_prob * MLT_INV_4PI;
+    float pdf;
+    envmap_lookup(sc->envmap, w, &pdf);
+    return light->select_prob * pdf;
+}
+
+// Radiance the infinite light sends along -w (w: the direction from the scene towards it).
+MLT_FN float3 infinite_light_radiance(const SceneView* sc, const Light* light, float3 w) {
+    float3 L = load_float3_private(light->L);
+    if (light->envmap == 0u) return L;
+    float pdf;
+    return L * envmap_lookup(sc->envmap, w, &pdf);
+}
+
+// pbrt-v4's SmoothStep(x, a, b): 0 below a, 1 above b, 3t^2 - 2t^3 between.
+MLT_FN float smooth_step(float x, float a, float b) {
+    if (a == b) return x < a ? 0.0f : 1.0f;
+    float t = clamp((x - a) / (b - a), 0.0f, 1.0f);
+    return t * t * (3.0f - 2.0f * t);
+}
+
+// The fraction of a spot light's intensity emitted along unit direction w (away from the light).
+MLT_FN float spot_falloff(const Light* light, float3 w) {
+    float cos_t = dot(w, load_float3_private(light->axis));
+    return smooth_step(cos_t, light->cos_outer, light->cos_inner);
 }
 
 // Spheres seen from outside are sampled uniformly within the cone they subtend (pbrt-v4's
@@ -152,12 +180,17 @@ MLT_FN int sample_light(const SceneView* sc, float3 p, float u_select, float2 u,
         out->pdf = dual_f(0, pdf);
         return 1;
     }
-    if (light.type == MLT_LIGHT_POINT) {
+    if (light.type == MLT_LIGHT_POINT || light.type == MLT_LIGHT_SPOT) {
         float3 pl = load_float3_private(light.pos_dir);
         float3 d = pl - p;
         float dist2 = dot(d, d);
         if (!(dist2 > 0.0f)) return 0;
         out->wi = d / sqrt(dist2);
+        if (light.type == MLT_LIGHT_SPOT) {
+            float falloff = spot_falloff(&light, -out->wi);
+            if (!(falloff > 0.0f)) return 0;
+            L *= falloff;
+        }
         out->p_light = pl;
         out->finite = 1u;
         out->Le = dual_rgb(1, L / dist2);
@@ -173,11 +206,19 @@ MLT_FN int sample_light(const SceneView* sc, float3 p, float u_select, float2 u,
         return 1;
     }
     // MLT_LIGHT_INFINITE
-    out->wi = sample_uniform_sphere(u);
     out->p_light = p;
     out->finite = 0u;
+    if (light.envmap != 0u) {
+        float3 rgb;
+        float pdf;
+        if (!envmap_sample(sc->envmap, u, &out->wi, &rgb, &pdf)) return 0;
+        out->Le = dual_rgb(0, L * rgb);
+        out->pdf = dual_f(0, light.select_prob * pdf);
+        return max_component(L * rgb) > 0.0f;
+    }
+    out->wi = sample_uniform_sphere(u);
     out->Le = dual_rgb(0, L);
-    out->pdf = dual_f(0, light_pdf_infinite(&light));
+    out->pdf = dual_f(0, light.select_prob * MLT_INV_4PI);
     return 1;
 }
 

@@ -25,6 +25,7 @@
 #define MLTEDIT_PATH_SAMPLER_H
 
 #include "bsdf.h"
+#include "bsdf_mix.h"
 #include "bvh_traverse.h"
 #include "camera.h"
 #include "dual.h"
@@ -88,11 +89,12 @@ MLT_FN PathResult trace_path(const SceneView* sc, const SampleSource* src, uint 
             // Escaped: the infinite light, reached by BSDF sampling.
             if (sc->info.infinite_light >= 0) {
                 Light light = sc->lights[sc->info.infinite_light];
-                DualF pl = dual_f(0, light_pdf_infinite(&light));
+                DualF pl = dual_f(0, light_pdf_infinite(sc, &light, ray.d));
+                DualRGB Le = dual_rgb(0, infinite_light_radiance(sc, &light, ray.d));
                 DualRGB g[MLT_MAX_SCENES];
                 DualF denom = dual_f(0, 0.0f);
                 for (uint s = 0; s < ns; ++s) {
-                    g[s] = dual_rgb_mul(T[s], dual_rgb(0, load_float3_private(light.L)));
+                    g[s] = dual_rgb_mul(T[s], Le);
                     denom = dual_add(denom, P[s]);
                     if (!prev_delta[s]) denom = dual_add(denom, dual_mul(P_prev[s], pl));
                 }
@@ -126,11 +128,21 @@ MLT_FN PathResult trace_path(const SceneView* sc, const SampleSource* src, uint 
         const uint base = MLT_DIMS_CAMERA + MLT_DIMS_PER_BOUNCE * bounce;
         Frame frame = frame_from_normal(sp.ns);
         float3 wo = frame_to_local(frame, -ray.d);
+        // A mix stands for one of its materials, chosen by a hash of the hit (bsdf_mix.h); the
+        // two scenes resolve their own tables with the same numbers.
         Material mat[MLT_MAX_SCENES];
-        mat[0] = path_material(sc, 0u, prim.material);
-        // Unedited surfaces are identical in S and T: evaluate them once (ALGORITHM.md §2).
-        const int same = ns == 1u || sc->edited[prim.material] == 0u;
-        mat[1] = same ? mat[0] : path_material(sc, 1u, prim.material);
+        const uint id_s = material_resolve(sc->materials_s, prim.material, sp.p, -ray.d);
+        mat[0] = path_material(sc, 0u, id_s);
+        // Unedited surfaces are identical in S and T: evaluate them once (ALGORITHM.md §2). A
+        // material that is not a mix resolves to itself (id_s == prim.material) in both scenes.
+        int same = ns == 1u || (id_s == prim.material && sc->edited[id_s] == 0u);
+        if (!same) {
+            const uint id_t = material_resolve(sc->materials_t, prim.material, sp.p, -ray.d);
+            same = id_t == id_s && sc->edited[id_s] == 0u;
+            mat[1] = same ? mat[0] : path_material(sc, 1u, id_t);
+        } else {
+            mat[1] = mat[0];
+        }
         int nondelta[MLT_MAX_SCENES];
         nondelta[0] = bsdf_has_nondelta(&mat[0]);
         nondelta[1] = same ? nondelta[0] : bsdf_has_nondelta(&mat[1]);

@@ -18,6 +18,8 @@ typedef struct {
     const MLT_GLOBAL Material* materials_s;
     const MLT_GLOBAL Material* materials_t;
     const MLT_GLOBAL uint* edited;
+    // The infinite light's environment map (envmap.h), or one unused float when it has none.
+    const MLT_GLOBAL float* envmap;
 } SceneView;
 
 #ifdef __OPENCL_C_VERSION__
@@ -28,15 +30,15 @@ typedef struct {
         __global const Vertex *verts, __global const Sphere *spheres,                              \
         __global const Light *lights, __global const float *light_cdf,                             \
         __global const Material *materials_s, __global const Material *materials_t,                \
-        __global const uint *edited
+        __global const uint *edited, __global const float *envmap
 
 MLT_FN SceneView scene_view_make(SceneInfo info, __global const BvhNode* nodes,
                                  __global const Primitive* prims, __global const Vertex* verts,
                                  __global const Sphere* spheres, __global const Light* lights,
                                  __global const float* light_cdf,
                                  __global const Material* materials_s,
-                                 __global const Material* materials_t,
-                                 __global const uint* edited) {
+                                 __global const Material* materials_t, __global const uint* edited,
+                                 __global const float* envmap) {
     SceneView sc;
     sc.info = info;
     sc.nodes = nodes;
@@ -48,12 +50,13 @@ MLT_FN SceneView scene_view_make(SceneInfo info, __global const BvhNode* nodes,
     sc.materials_s = materials_s;
     sc.materials_t = materials_t;
     sc.edited = edited;
+    sc.envmap = envmap;
     return sc;
 }
 
 #define MLT_SCENE_VIEW()                                                                           \
     scene_view_make(info, nodes, prims, verts, spheres, lights, light_cdf, materials_s,            \
-                    materials_t, edited)
+                    materials_t, edited, envmap)
 #endif
 
 #endif // MLTEDIT_SCENE_VIEW_H

@@ -51,35 +51,54 @@ typedef struct {
 
 // --------------------------------------------------------------------------------- materials
 #define MLT_MAT_DIFFUSE 0u
-#define MLT_MAT_CONDUCTOR 1u  // GGX; smooth (delta) when max(alpha) < MLT_SMOOTH_ALPHA
-#define MLT_MAT_DIELECTRIC 2u // GGX; smooth (delta) when max(alpha) < MLT_SMOOTH_ALPHA
-#define MLT_MAT_MIRROR 3u     // pbrt-v3 "mirror": perfect specular reflection scaled by Kr
-#define MLT_MAT_INTERFACE 4u  // pass-through: the ray continues unchanged (a delta lobe)
-#define MLT_MAT_COUNT 5u
+#define MLT_MAT_CONDUCTOR 1u        // GGX; smooth (delta) when max(alpha) < MLT_SMOOTH_ALPHA
+#define MLT_MAT_DIELECTRIC 2u       // GGX; smooth (delta) when max(alpha) < MLT_SMOOTH_ALPHA
+#define MLT_MAT_MIRROR 3u           // pbrt-v3 "mirror": perfect specular reflection scaled by Kr
+#define MLT_MAT_INTERFACE 4u        // pass-through: the ray continues unchanged (a delta lobe)
+#define MLT_MAT_COATED_DIFFUSE 5u   // Lambertian base under a dielectric coat (bsdf_coated.h)
+#define MLT_MAT_COATED_CONDUCTOR 6u // conductor base under a dielectric coat (bsdf_coated.h)
+#define MLT_MAT_THIN_DIELECTRIC 7u  // a thin slab: delta reflection and pass-through (bsdf_thin.h)
+#define MLT_MAT_DIFFUSE_TRANSMISSION 8u // Lambertian reflection and transmission (bsdf_diffuse.h)
+#define MLT_MAT_MIX 9u // one of two materials, chosen per hit by a hash (bsdf_mix.h)
+#define MLT_MAT_COUNT 10u
 
 // Below this GGX alpha a surface is treated as perfectly smooth, as pbrt-v4's EffectivelySmooth().
 #define MLT_SMOOTH_ALPHA 1e-3f
 
-// Resolved material parameters, 64 bytes. Roughness is already remapped (remaproughness) and
-// stored as GGX alpha. The *_pad lanes stay zero so two materials compare equal bytewise exactly
-// when their definitions agree (the edit logic relies on that).
+// Resolved material parameters, 112 bytes. Roughness is already remapped (remaproughness) and
+// stored as GGX alpha. The *_pad lanes and the fields a type does not use stay zero, so two
+// materials compare equal bytewise exactly when their definitions agree (the edit logic relies on
+// that).
 typedef struct {
     uint type;
-    float eta;            // dielectric: interior IOR over exterior IOR
-    float alpha_x;        // GGX alpha along the shading tangent
+    float eta;            // dielectric, thin dielectric, coat of the coated types: interior IOR
+                          // over exterior IOR
+    float alpha_x;        // GGX alpha along the shading tangent (of the coat, for coated types)
     float alpha_y;        // GGX alpha along the bitangent
-    float reflectance[4]; // diffuse albedo (diffuse) or Kr (mirror); rgb + pad
-    float cond_eta[4];    // conductor: real part of the IOR, rgb + pad
-    float cond_k[4];      // conductor: imaginary part of the IOR, rgb + pad
+    float reflectance[4]; // rgb + pad: diffuse albedo (diffuse, coated diffuse base, diffuse
+                          // transmission's R) or Kr (mirror)
+    float cond_eta[4];    // conductor, coated conductor base: real part of the IOR, rgb + pad
+    float cond_k[4];      // conductor, coated conductor base: imaginary part of the IOR, rgb + pad
+    float tint[4];        // rgb + pad: diffuse transmission's T; coated diffuse: scale of the coat
+                          // reflection (pbrt-v3 plastic's Ks; 1 for coateddiffuse)
+    float base_alpha_x;   // coated conductor: GGX alpha of the conductor under the coat
+    float base_alpha_y;
+    float coat_re;    // coated diffuse: the coat's cosine-weighted hemispherical reflectance seen
+                      // from outside, fr_dielectric_hemispherical(eta) (derived, for the kernels)
+    float mix_amount; // mix: probability of choosing mix_b (pbrt-v4 "amount")
+    uint mix_a;       // mix: material index chosen with probability 1 - mix_amount
+    uint mix_b;       // mix: material index chosen with probability mix_amount
+    uint pad[2];
 } Material;
 
 // ------------------------------------------------------------------------------------ lights
 #define MLT_LIGHT_AREA 0u     // an emitting triangle or sphere (Primitive index in prim)
 #define MLT_LIGHT_POINT 1u    // position in pos_dir, intensity in L
 #define MLT_LIGHT_DISTANT 2u  // direction *towards* the light in pos_dir, radiance in L
-#define MLT_LIGHT_INFINITE 3u // constant radiance L from every direction
+#define MLT_LIGHT_INFINITE 3u // radiance L from every direction, times the map if envmap != 0
+#define MLT_LIGHT_SPOT 4u     // position in pos_dir, intensity in L, cone in axis / cos_*
 
-// A light, 48 bytes. select_prob is the probability that next-event estimation picks it
+// A light, 80 bytes. select_prob is the probability that next-event estimation picks it
 // (chosen by power on the host); every NEE pdf includes it (ALGORITHM.md §2: p_A includes the
 // light-selection probability).
 typedef struct {
@@ -87,9 +106,14 @@ typedef struct {
     uint prim;     // area lights: index of the emitting primitive
     uint twosided; // area lights: emit from both faces
     float area;    // area lights: surface area in world space
-    float L[4];    // radiance (area, distant, infinite) or intensity (point), scale applied; + pad
+    float L[4];    // radiance (area, distant, infinite) or intensity (point, spot), scale applied
     float pos_dir[3];
     float select_prob;
+    float axis[3];   // spot: unit world-space axis of the cone (from -> to)
+    float cos_inner; // spot: cos(coneangle - conedelta): full intensity within
+    float cos_outer; // spot: cos(coneangle): no light beyond
+    uint envmap;     // infinite: 1 when L multiplies the environment map (kernels/shared/envmap.h)
+    uint pad[2];
 } Light;
 
 // ----------------------------------------------------------------------------- scene / camera

@@ -86,6 +86,64 @@ inline Material interface_material() {
     return m;
 }
 
+// A coated diffuse material (bsdf_coated.h) as the loader builds it: coat_re from eta.
+inline Material coated_diffuse_material(float3 reflectance, float eta, float alpha_x, float alpha_y,
+                                        float3 tint = make_float3(1.0f, 1.0f, 1.0f)) {
+    Material m = {};
+    m.type = MLT_MAT_COATED_DIFFUSE;
+    set3(m.reflectance, reflectance);
+    set3(m.tint, tint);
+    m.eta = eta;
+    m.alpha_x = alpha_x;
+    m.alpha_y = alpha_y;
+    m.coat_re = fr_dielectric_hemispherical(eta);
+    return m;
+}
+
+// A coated conductor: coat (eta, alpha) over a conductor (base alpha, complex IOR).
+inline Material coated_conductor_material(float eta, float coat_alpha_x, float coat_alpha_y,
+                                          float base_alpha_x, float base_alpha_y, float3 cond_eta,
+                                          float3 cond_k) {
+    Material m = {};
+    m.type = MLT_MAT_COATED_CONDUCTOR;
+    m.eta = eta;
+    m.alpha_x = coat_alpha_x;
+    m.alpha_y = coat_alpha_y;
+    m.base_alpha_x = base_alpha_x;
+    m.base_alpha_y = base_alpha_y;
+    set3(m.cond_eta, cond_eta);
+    set3(m.cond_k, cond_k);
+    return m;
+}
+
+// Copper under a coat of eta 1.5.
+inline Material coated_copper_material(float coat_alpha, float base_alpha) {
+    return coated_conductor_material(1.5f, coat_alpha, coat_alpha, base_alpha, base_alpha,
+                                     make_float3(0.27f, 0.95f, 1.16f),
+                                     make_float3(3.61f, 2.58f, 2.40f));
+}
+
+// A perfect reflector (eta 0, F = 1 at every angle for any k) under a coat of eta 1.5.
+inline Material coated_white_conductor_material(float coat_alpha, float base_alpha) {
+    return coated_conductor_material(1.5f, coat_alpha, coat_alpha, base_alpha, base_alpha,
+                                     make_float3(0.0f, 0.0f, 0.0f), make_float3(1.0f, 1.0f, 1.0f));
+}
+
+inline Material thin_dielectric_material(float eta) {
+    Material m = {};
+    m.type = MLT_MAT_THIN_DIELECTRIC;
+    m.eta = eta;
+    return m;
+}
+
+inline Material diffuse_transmission_material(float3 reflectance, float3 transmittance) {
+    Material m = {};
+    m.type = MLT_MAT_DIFFUSE_TRANSMISSION;
+    set3(m.reflectance, reflectance);
+    set3(m.tint, transmittance);
+    return m;
+}
+
 // A material and an outgoing direction, with a name for the test log.
 struct BsdfCase {
     std::string name;
