@@ -51,8 +51,9 @@ void add_mesh(const TriangleMeshDesc& mesh, SceneGeometry& geo, std::vector<Aabb
         }
         geo.vertices.push_back(v);
     }
-    const uint32_t flags =
-        (has_normals ? MLT_PRIM_HAS_NORMALS : 0u) | (mesh.flip_normals ? MLT_PRIM_FLIP_NORMAL : 0u);
+    const uint32_t flags = (has_normals ? MLT_PRIM_HAS_NORMALS : 0u) |
+                           (mesh.flip_normals ? MLT_PRIM_FLIP_NORMAL : 0u) |
+                           (mesh.uv.empty() ? 0u : MLT_PRIM_HAS_UV);
     for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
         const uint32_t idx[3] = {base + mesh.indices[t], base + mesh.indices[t + 1],
                                  base + mesh.indices[t + 2]};

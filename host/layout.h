@@ -12,7 +12,9 @@ static_assert(sizeof(BvhNode) == 32, "BvhNode layout");
 static_assert(sizeof(Vertex) == 32, "Vertex layout");
 static_assert(sizeof(Primitive) == 32, "Primitive layout");
 static_assert(sizeof(Sphere) == 16, "Sphere layout");
-static_assert(sizeof(Material) == 112, "Material layout");
+static_assert(sizeof(Material) == 128, "Material layout");
+static_assert(sizeof(TexNode) == 64, "TexNode layout");
+static_assert(sizeof(TexImage) == 16, "TexImage layout");
 static_assert(sizeof(Light) == 80, "Light layout");
 static_assert(sizeof(SceneInfo) == 128, "SceneInfo layout");
 static_assert(sizeof(PtPass) == 16, "PtPass layout");
@@ -33,7 +35,8 @@ inline std::vector<StructSize> host_struct_sizes() {
             {"Material", sizeof(Material)},   {"Light", sizeof(Light)},
             {"SceneInfo", sizeof(SceneInfo)}, {"PtPass", sizeof(PtPass)},
             {"MltParams", sizeof(MltParams)}, {"ChainState", sizeof(ChainState)},
-            {"NlmParams", sizeof(NlmParams)}};
+            {"NlmParams", sizeof(NlmParams)}, {"TexNode", sizeof(TexNode)},
+            {"TexImage", sizeof(TexImage)}};
 }
 
 } // namespace mltedit

@@ -5,10 +5,11 @@
 namespace mltedit {
 
 namespace {
-template <class T> void add_vector(Fnv1a64& h, const std::vector<T>& v) {
-    uint64_t n = v.size();
-    h.add(&n, sizeof n);
-    if (!v.empty()) h.add(v.data(), v.size() * sizeof(T));
+// The first `n` elements of v (all of them by default).
+template <class T> void add_vector(Fnv1a64& h, const std::vector<T>& v, size_t n = size_t(-1)) {
+    uint64_t count = n < v.size() ? n : v.size();
+    h.add(&count, sizeof count);
+    if (count) h.add(v.data(), count * sizeof(T));
 }
 } // namespace
 
@@ -23,6 +24,10 @@ uint64_t scene_hash(const HostScene& host) {
     add_vector(h, host.lights);
     add_vector(h, host.envmap);
     add_vector(h, host.materials_s);
+    // S's textures: the prefix of the merged tables that S's materials reach (texture_table.h).
+    add_vector(h, host.textures.nodes, host.textures.source_nodes);
+    add_vector(h, host.textures.images, host.textures.source_images);
+    add_vector(h, host.textures.texels, host.textures.source_texels);
     return h.value();
 }
 

@@ -53,6 +53,8 @@ HostScene prepare_scene(const SceneDesc& source, const SceneDesc* target,
         host.materials_s.push_back(grey);
         host.materials_t.push_back(grey);
     }
+    // Before the comparison: textured materials must name merged nodes (texture_table.h).
+    host.textures = merge_textures(source, target, host.materials_s, host.materials_t);
     host.edited.resize(host.materials_s.size());
     for (size_t i = 0; i < host.edited.size(); ++i)
         host.edited[i] =
@@ -111,6 +113,9 @@ DeviceScene upload_scene(Device& device, const HostScene& host) {
     d.materials_t = make_buffer(device, host.materials_t, d.bytes);
     d.edited = make_buffer(device, host.edited, d.bytes);
     d.envmap = make_buffer(device, host.envmap, d.bytes);
+    d.texels = make_buffer(device, host.textures.texels, d.bytes);
+    d.tex_images = make_buffer(device, host.textures.images, d.bytes);
+    d.tex_nodes = make_buffer(device, host.textures.nodes, d.bytes);
     return d;
 }
 
@@ -126,6 +131,9 @@ void set_scene_args(cl::Kernel& kernel, const DeviceScene& scene) {
     kernel.setArg(8, scene.materials_t);
     kernel.setArg(9, scene.edited);
     kernel.setArg(10, scene.envmap);
+    kernel.setArg(11, scene.texels);
+    kernel.setArg(12, scene.tex_images);
+    kernel.setArg(13, scene.tex_nodes);
 }
 
 } // namespace mltedit

@@ -7,6 +7,7 @@
 
 #include "host/device.h"
 #include "host/geometry.h"
+#include "host/texture_table.h"
 #include "meshio/scene_desc.h"
 
 #include <cstdint>
@@ -29,6 +30,7 @@ struct HostScene {
     std::vector<Material> materials_t; // == materials_s for single-scene rendering
     std::vector<uint32_t> edited;      // per material: 1 iff S and T differ
     std::vector<float> envmap;         // the infinite light's map (host/envmap.h), or empty
+    TextureBuffers textures;           // S's and T's textures (host/texture_table.h)
 };
 
 // Builds geometry, BVH, the light table (selection by power) and the camera. `target` may be null
@@ -47,7 +49,7 @@ void setup_camera(const CameraDesc& camera, int width, int height, SceneInfo& in
 struct DeviceScene {
     SceneInfo info{};
     cl::Buffer nodes, prims, verts, spheres, lights, light_cdf, materials_s, materials_t, edited,
-        envmap;
+        envmap, texels, tex_images, tex_nodes;
     size_t bytes = 0; // device memory held by the buffers
 };
 
@@ -55,7 +57,7 @@ DeviceScene upload_scene(Device& device, const HostScene& host);
 
 // Sets a kernel's scene arguments (MLT_SCENE_KERNEL_ARGS in kernels/shared/scene_view.h) at
 // indices [0, kSceneKernelArgs); the kernel's own arguments follow.
-constexpr int kSceneKernelArgs = 11;
+constexpr int kSceneKernelArgs = 14;
 void set_scene_args(cl::Kernel& kernel, const DeviceScene& scene);
 
 } // namespace mltedit

@@ -6,6 +6,7 @@
 // file must not hold is refused beforehand by check_edit_file (edit_scan.h).
 #include "edit.h"
 
+#include "../kernels/shared/texture.h"
 #include "edit_scan.h"
 #include "parser.h"
 #include "scene_match.h"
@@ -37,6 +38,37 @@ SceneDesc apply_second_scene(const SceneDesc& source, const std::string& scene_p
     return match_scene(source, loaded);
 }
 
+// Node i of S's texture table and node j of T's define the same texture (children and images
+// compared by content: T's table may number its nodes differently).
+bool same_texture(const TextureTable& s, uint i, const TextureTable& t, uint j) {
+    TexNode a = s.nodes.at(i), b = t.nodes.at(j);
+    if (a.type != b.type) return false;
+    for (uint c = 0; c < texture_children(a.type); ++c)
+        if (!same_texture(s, a.child[c], t, b.child[c])) return false;
+    if (a.type == MLT_TEX_IMAGE) {
+        const TextureImage& x = *s.images.at(a.image);
+        const TextureImage& y = *t.images.at(b.image);
+        if (x.width != y.width || x.height != y.height || x.rgb != y.rgb) return false;
+    }
+    for (TexNode* n : {&a, &b}) {
+        n->image = 0;
+        n->child[0] = n->child[1] = n->child[2] = 0;
+    }
+    return std::memcmp(&a, &b, sizeof a) == 0; // nodes are zeroed first (textures.cpp)
+}
+
+bool same_material(const SceneDesc& s, Material a, const SceneDesc& t, Material b) {
+    uint* fa[3] = {&a.tex_reflectance, &a.tex_alpha_x, &a.tex_alpha_y};
+    uint* fb[3] = {&b.tex_reflectance, &b.tex_alpha_x, &b.tex_alpha_y};
+    for (int k = 0; k < 3; ++k) {
+        if ((*fa[k] == 0) != (*fb[k] == 0)) return false;
+        if (*fa[k] && !same_texture(s.textures, *fa[k] - 1, t.textures, *fb[k] - 1)) return false;
+        *fa[k] = *fb[k] = 0;
+    }
+    // Material is zeroed before it is filled (materials.h), so bytes compare definitions.
+    return std::memcmp(&a, &b, sizeof(Material)) == 0;
+}
+
 } // namespace
 
 SceneDesc apply_edit(const SceneDesc& source, const std::string& edit_path,
@@ -54,8 +86,7 @@ std::vector<std::string> edited_material_names(const SceneDesc& s, const SceneDe
                                     " (T must come from apply_edit on S)");
     std::vector<std::string> names;
     for (size_t i = 0; i < s.materials.size(); ++i) {
-        // Material is zeroed before it is filled (materials.h), so bytes compare definitions.
-        if (std::memcmp(&s.materials[i], &t.materials[i], sizeof(Material)) == 0) continue;
+        if (same_material(s, s.materials[i], t, t.materials[i])) continue;
         const std::string& name = s.material_names[i];
         names.push_back(name.empty() ? "#" + std::to_string(i) : name);
     }

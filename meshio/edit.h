@@ -28,7 +28,8 @@ SceneDesc apply_edit(const SceneDesc& source, const std::string& edit_path,
                      const LoadOptions& options = {});
 
 // Names of the materials whose definitions differ between S and T (bytewise Material
-// comparison), in index order; anonymous materials as "#<index>". Throws std::invalid_argument
+// comparison; textures compared by content, as S and T number their texture nodes apart), in
+// index order; anonymous materials as "#<index>". Throws std::invalid_argument
 // when the two material tables differ in size (then T was not made from S).
 std::vector<std::string> edited_material_names(const SceneDesc& s, const SceneDesc& t);
 

@@ -13,11 +13,6 @@ namespace mltedit {
 
 namespace {
 
-// IEC 61966-2-1, the inverse of srgb_encode.
-float srgb_decode(float v) {
-    return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
-}
-
 std::string lower_extension(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),

@@ -45,6 +45,8 @@ Image read_exr(const std::string& path);
 
 // The sRGB transfer function (IEC 61966-2-1) of a linear value clamped to [0, 1]; NaN gives 0.
 float srgb_encode(float linear);
+// Its inverse, for a value in [0, 1] (8- and 16-bit images).
+float srgb_decode(float encoded);
 // srgb_encode, quantised to 8 bits with rounding.
 uint8_t srgb_encode_8bit(float linear);
 

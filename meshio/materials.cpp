@@ -47,36 +47,77 @@ void check_color_range(const ParamList& params, const Param& p, float3 c, Range 
     }
 }
 
-// A colour parameter, or a "texture" parameter naming a constant spectrum texture.
+std::string texture_names(const std::map<std::string, uint>& names) {
+    std::string out;
+    for (const auto& [name, index] : names)
+        out += (out.empty() ? "\"" : ", \"") + name + "\"";
+    return out.empty() ? "(none)" : out;
+}
+
+// A texture parameter that names no texture of its kind: the error lists the ones that exist.
+[[noreturn]] void unknown_texture(const ParamList& params, const Param& p,
+                                  const TextureTable& textures, bool is_float) {
+    const auto& mine = is_float ? textures.float_nodes : textures.spectrum_nodes;
+    const auto& other = is_float ? textures.spectrum_nodes : textures.float_nodes;
+    const char* kind = is_float ? "float" : "spectrum";
+    params.fail(
+        p, fmt::format("names the texture \"{}\", which is not a defined {} texture{}; the "
+                       "{} textures are: {}",
+                       p.strings[0], kind,
+                       other.count(p.strings[0])
+                           ? fmt::format(" (it is a {} texture)", is_float ? "spectrum" : "float")
+                           : "",
+                       kind, texture_names(mine)));
+}
+
+// A texture that varies over the surface, used by a parameter that `tex` is null for.
+[[noreturn]] void untexturable(const ParamList& params, const Param& p) {
+    params.fail(p, "names the texture \"" + p.strings[0] +
+                       "\", which varies over the surface; this parameter takes only values and "
+                       "constant textures (textured parameters: the reflectance of diffuse, "
+                       "coateddiffuse, plastic, substrate and mirror, the roughness of "
+                       "conductor, dielectric, coateddiffuse, plastic and substrate)");
+}
+
+// A colour parameter, or a "texture" parameter naming a spectrum texture. A constant texture
+// gives its value; any other sets *tex to 1 + its node (when tex is given; else an error) and
+// returns `def`. A given parameter that is not a varying texture sets *tex to 0.
 float3 color_or_texture(const ParamList& params, const std::string& name, float3 def,
-                        const TextureTable& textures, ColorUse use, Range range) {
+                        const TextureTable& textures, ColorUse use, Range range,
+                        uint* tex = nullptr) {
     const Param* p = params.find(name);
     if (!p) return def;
+    if (tex) *tex = 0;
     if (p->type != ParamType::Texture) return color_value(params, *p, use, range);
     params.expect_count(*p, 1);
     auto it = textures.spectra.find(p->strings[0]);
-    if (it == textures.spectra.end())
-        params.fail(*p, "names the texture \"" + p->strings[0] + "\", which is not a defined " +
-                            (textures.floats.count(p->strings[0]) ? "spectrum texture (it is a "
-                                                                    "float texture)"
-                                                                  : "spectrum texture"));
+    if (it == textures.spectra.end()) {
+        auto node = textures.spectrum_nodes.find(p->strings[0]);
+        if (node == textures.spectrum_nodes.end()) unknown_texture(params, *p, textures, false);
+        if (!tex) untexturable(params, *p);
+        *tex = node->second + 1;
+        return def;
+    }
     check_color_range(params, *p, it->second, range, "texture \"" + p->strings[0] + "\"");
     return it->second;
 }
 
-// A float parameter, or a "texture" parameter naming a constant float texture.
+// A float parameter, or a "texture" parameter naming a float texture (as color_or_texture).
 float float_or_texture(const ParamList& params, const std::string& name, float def,
-                       const TextureTable& textures, Range range) {
+                       const TextureTable& textures, Range range, uint* tex = nullptr) {
     const Param* p = params.find(name);
     if (!p) return def;
+    if (tex) *tex = 0;
     if (p->type != ParamType::Texture) return params.get_float(name, def, range);
     params.expect_count(*p, 1);
     auto it = textures.floats.find(p->strings[0]);
-    if (it == textures.floats.end())
-        params.fail(*p, "names the texture \"" + p->strings[0] + "\", which is not a defined " +
-                            (textures.spectra.count(p->strings[0]) ? "float texture (it is a "
-                                                                     "spectrum texture)"
-                                                                   : "float texture"));
+    if (it == textures.floats.end()) {
+        auto node = textures.float_nodes.find(p->strings[0]);
+        if (node == textures.float_nodes.end()) unknown_texture(params, *p, textures, true);
+        if (!tex) untexturable(params, *p);
+        *tex = node->second + 1;
+        return def;
+    }
     float v = it->second;
     check_color_range(params, *p, make_float3(v, v, v), range, "texture \"" + p->strings[0] + "\"");
     return v;
@@ -108,19 +149,32 @@ float dielectric_eta(const ParamList& params, const std::string& name, const Tex
 }
 
 // GGX alpha from `prefix`roughness, `prefix`uroughness and `prefix`vroughness (pbrt-v4's
-// "interface." and "conductor." prefixes of coatedconductor), `def` when none is given.
+// "interface." and "conductor." prefixes of coatedconductor), `def` when none is given. With
+// `textured`, varying textures go to its tex_alpha_x / tex_alpha_y (Material.tex_*), else they
+// are refused.
 void read_alpha(const ParamList& params, const TextureTable& textures, const std::string& prefix,
-                float def, float& alpha_x, float& alpha_y) {
-    float r = float_or_texture(params, prefix + "roughness", def, textures, Range::NonNegative);
-    float u = float_or_texture(params, prefix + "uroughness", r, textures, Range::NonNegative);
-    float v = float_or_texture(params, prefix + "vroughness", r, textures, Range::NonNegative);
+                float def, float& alpha_x, float& alpha_y, Material* textured = nullptr) {
+    uint tr = 0, tu = 0, tv = 0;
+    uint* want = textured ? &tr : nullptr;
+    float r =
+        float_or_texture(params, prefix + "roughness", def, textures, Range::NonNegative, want);
+    tu = tv = tr; // uroughness and vroughness default to roughness, texture included
+    float u = float_or_texture(params, prefix + "uroughness", r, textures, Range::NonNegative,
+                               textured ? &tu : nullptr);
+    float v = float_or_texture(params, prefix + "vroughness", r, textures, Range::NonNegative,
+                               textured ? &tv : nullptr);
     bool remap = params.get_bool("remaproughness", true);
     alpha_x = remap ? std::sqrt(u) : u;
     alpha_y = remap ? std::sqrt(v) : v;
+    if (textured) {
+        textured->tex_alpha_x = tu;
+        textured->tex_alpha_y = tv;
+        if (remap && (tu || tv)) textured->tex_flags |= MLT_MAT_TEX_REMAP_ROUGHNESS;
+    }
 }
 
 void set_roughness(Material& m, const ParamList& params, const TextureTable& textures) {
-    read_alpha(params, textures, "", 0, m.alpha_x, m.alpha_y);
+    read_alpha(params, textures, "", 0, m.alpha_x, m.alpha_y, &m);
 }
 
 // A reflectance-like colour clamped to [0, 1] as pbrt-v4 does, with a warning when it was above.
@@ -164,6 +218,15 @@ Material coated_diffuse(float3 reflectance, float3 tint, float eta, float alpha_
     m.alpha_x = alpha_x;
     m.alpha_y = alpha_y;
     m.coat_re = fr_dielectric_hemispherical(eta);
+    return m;
+}
+
+// `m` with the texture fields of `tex` (types.h, Material.tex_*).
+Material with_textures(Material m, const Material& tex) {
+    m.tex_reflectance = tex.tex_reflectance;
+    m.tex_alpha_x = tex.tex_alpha_x;
+    m.tex_alpha_y = tex.tex_alpha_y;
+    m.tex_flags = tex.tex_flags;
     return m;
 }
 
@@ -285,14 +348,17 @@ Material make_material(const std::string& type, const SourceLoc& type_loc, const
     }
     if (type == "diffuse" || type == "matte") {
         const char* name = type == "diffuse" ? "reflectance" : "Kd";
+        uint tex = 0;
         float3 r = color_or_texture(params, name, grey, textures, ColorUse::Reflectance,
-                                    Range::NonNegative);
+                                    Range::NonNegative, &tex);
         if (r.x > 1 || r.y > 1 || r.z > 1) {
             warnings.push_back(params.find(name)->loc.str() + ": warning: reflectance above 1 in " +
                                params.context() + " is clamped to 1");
             r = make_float3(std::fmin(r.x, 1.0f), std::fmin(r.y, 1.0f), std::fmin(r.z, 1.0f));
         }
-        return diffuse_material(r);
+        Material m = diffuse_material(r);
+        m.tex_reflectance = tex;
+        return m;
     }
     if (type == "conductor" || type == "metal") {
         if (const Param* p = params.find("reflectance"))
@@ -318,58 +384,69 @@ Material make_material(const std::string& type, const SourceLoc& type_loc, const
     }
     if (type == "mirror") {
         Material m = blank(MLT_MAT_MIRROR);
-        store(m.reflectance, color_or_texture(params, "Kr", make_float3(0.9f, 0.9f, 0.9f), textures,
-                                              ColorUse::Reflectance, Range::NonNegative));
+        store(m.reflectance,
+              color_or_texture(params, "Kr", make_float3(0.9f, 0.9f, 0.9f), textures,
+                               ColorUse::Reflectance, Range::NonNegative, &m.tex_reflectance));
         return m;
     }
     if (type == "interface" || type == "none") return blank(MLT_MAT_INTERFACE);
     if (type == "coateddiffuse") {
+        Material tex = blank(0); // collects the texture fields
         float3 r = clamp_reflectance(params, "reflectance",
                                      color_or_texture(params, "reflectance", grey, textures,
-                                                      ColorUse::Reflectance, Range::NonNegative),
+                                                      ColorUse::Reflectance, Range::NonNegative,
+                                                      &tex.tex_reflectance),
                                      warnings);
         float ax, ay;
-        read_alpha(params, textures, "", 0, ax, ay);
+        read_alpha(params, textures, "", 0, ax, ay, &tex);
         float eta = dielectric_eta(params, "eta", textures, warnings);
         accept_layer_parameters(params, textures, warnings);
-        return coated_diffuse(r, make_float3(1, 1, 1), eta, ax, ay);
+        return with_textures(coated_diffuse(r, make_float3(1, 1, 1), eta, ax, ay), tex);
     }
     if (type == "plastic") {
         // pbrt-v3: Lambertian Kd plus a GGX reflection Ks F(eta 1.5); here Kd under a coat of
         // eta 1.5 whose reflection is scaled by Ks (at most 1, so that energy is conserved).
         const float3 quarter = make_float3(0.25f, 0.25f, 0.25f);
+        Material tex = blank(0);
         float3 kd = clamp_reflectance(params, "Kd",
                                       color_or_texture(params, "Kd", quarter, textures,
-                                                       ColorUse::Reflectance, Range::NonNegative),
+                                                       ColorUse::Reflectance, Range::NonNegative,
+                                                       &tex.tex_reflectance),
                                       warnings);
         float3 ks = clamp_reflectance(params, "Ks",
                                       color_or_texture(params, "Ks", quarter, textures,
                                                        ColorUse::Reflectance, Range::NonNegative),
                                       warnings);
-        float r = float_or_texture(params, "roughness", 0.1f, textures, Range::NonNegative);
-        float alpha = params.get_bool("remaproughness", true) ? std::sqrt(r) : r;
-        return coated_diffuse(kd, ks, 1.5f, alpha, alpha);
+        float r = float_or_texture(params, "roughness", 0.1f, textures, Range::NonNegative,
+                                   &tex.tex_alpha_x);
+        const bool remap = params.get_bool("remaproughness", true);
+        float alpha = remap ? std::sqrt(r) : r;
+        tex.tex_alpha_y = tex.tex_alpha_x;
+        if (remap && tex.tex_alpha_x) tex.tex_flags = MLT_MAT_TEX_REMAP_ROUGHNESS;
+        return with_textures(coated_diffuse(kd, ks, 1.5f, alpha, alpha), tex);
     }
     if (type == "substrate") {
         // pbrt-v3's FresnelBlend: Kd under a specular layer reflecting Ks at normal incidence.
         // Here: a coat whose normal-incidence reflectance ((eta - 1) / (eta + 1))^2 is max(Ks),
         // eta = (1 + sqrt(R0)) / (1 - sqrt(R0)), tinted by Ks / max(Ks) (<= 1).
-        float3 kd = clamp_reflectance(params, "Kd",
-                                      color_or_texture(params, "Kd", grey, textures,
-                                                       ColorUse::Reflectance, Range::NonNegative),
-                                      warnings);
+        Material tex = blank(0);
+        float3 kd =
+            clamp_reflectance(params, "Kd",
+                              color_or_texture(params, "Kd", grey, textures, ColorUse::Reflectance,
+                                               Range::NonNegative, &tex.tex_reflectance),
+                              warnings);
         float3 ks = clamp_reflectance(params, "Ks",
                                       color_or_texture(params, "Ks", grey, textures,
                                                        ColorUse::Reflectance, Range::NonNegative),
                                       warnings);
         float ax, ay;
-        read_alpha(params, textures, "", 0.1f, ax, ay);
+        read_alpha(params, textures, "", 0.1f, ax, ay, &tex);
         float r0 = std::fmin(std::fmax(ks.x, std::fmax(ks.y, ks.z)), 0.99f);
         float s = std::sqrt(r0);
         float3 tint = r0 > 0 ? make_float3(std::fmin(ks.x / r0, 1.0f), std::fmin(ks.y / r0, 1.0f),
                                            std::fmin(ks.z / r0, 1.0f))
                              : make_float3(1, 1, 1);
-        return coated_diffuse(kd, tint, (1 + s) / (1 - s), ax, ay);
+        return with_textures(coated_diffuse(kd, tint, (1 + s) / (1 - s), ax, ay), tex);
     }
     if (type == "coatedconductor") return make_coated_conductor(params, textures, warnings);
     if (type == "thindielectric") {
@@ -465,48 +542,6 @@ void SceneParser::named_material(const Token& word, Lexer& lexer) {
         throw SceneError(name.loc, "unknown named material \"" + name.text +
                                        "\" (define it with MakeNamedMaterial first)");
     state_.material = it->second;
-}
-
-void SceneParser::texture_directive(const Token& word, Lexer& lexer) {
-    require_world(word);
-    Token name = expect_string(lexer, word, "a texture name");
-    Token type = expect_string(lexer, word, "a texture type (\"spectrum\" or \"float\")");
-    Token cls = expect_string(lexer, word, "a texture class");
-    ParamList params = ParamList::parse(lexer);
-    params.set_context("Texture \"" + name.text + "\"");
-    bool is_float = type.text == "float";
-    if (!is_float && type.text != "spectrum" && type.text != "color")
-        throw SceneError(type.loc, "texture type \"" + type.text +
-                                       "\" is not supported (expected \"spectrum\" or \"float\")");
-
-    float3 value = make_float3(1, 1, 1);
-    if (cls.text == "constant") {
-        if (is_float) {
-            float v = params.get_float("value", 1);
-            value = make_float3(v, v, v);
-        } else {
-            value = get_color(params, "value", value, ColorUse::Unbounded, Range::Any);
-        }
-    } else {
-        std::string message =
-            "texture class \"" + cls.text + "\" is not supported (only " + "\"constant\")";
-        if (!options_.lenient) throw SceneError(cls.loc, message);
-        params.mark_all_used();
-        warn(cls.loc, message + "; substituted the constant 0.5");
-        value = make_float3(0.5f, 0.5f, 0.5f);
-    }
-
-    std::string key = (is_float ? "float:" : "spectrum:") + name.text;
-    auto was = textures_.locs.find(key);
-    if (was != textures_.locs.end() && !allow_redefinitions_)
-        throw SceneError(name.loc, "texture \"" + name.text + "\" is defined twice (first at " +
-                                       was->second.str() + ")");
-    textures_.locs[key] = word.loc;
-    if (is_float)
-        textures_.floats[name.text] = value.x;
-    else
-        textures_.spectra[name.text] = value;
-    report_unused(params);
 }
 
 } // namespace mltedit

@@ -34,7 +34,12 @@
 //                        MLT_MIX_MAX_DEPTH are refused
 // Roughness becomes GGX alpha: alpha = sqrt(roughness) when remaproughness is true (pbrt-v4's
 // TrowbridgeReitzDistribution::RoughnessToAlpha), else alpha = roughness. Every colour or float
-// parameter may also be a "texture" naming a constant texture. The Material struct is zeroed
+// parameter may also be a "texture" naming a constant texture (textures.cpp). Textures that vary
+// over the surface (imagemap, checkerboard, ...) are accepted by the reflectance of diffuse,
+// coateddiffuse, plastic and substrate (Kd) and mirror (Kr), and by roughness / uroughness /
+// vroughness of conductor, dielectric, coateddiffuse and substrate (plastic: roughness); they
+// become Material.tex_* and are evaluated per hit (kernels/shared/texture.h). Elsewhere they are
+// refused with the parameter's location. The Material struct is zeroed
 // first, so pad lanes and unused fields are 0 and equal definitions compare equal bytewise.
 #pragma once
 

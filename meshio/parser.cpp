@@ -130,7 +130,7 @@ void SceneParser::directive(const Token& word, Lexer& lexer, const std::string& 
     } else if (d == "NamedMaterial") {
         named_material(word, lexer);
     } else if (d == "Texture") {
-        texture_directive(word, lexer);
+        texture_directive(word, lexer, base_dir);
     } else if (d == "LightSource") {
         light_source(word, lexer, base_dir);
     } else if (d == "AreaLightSource") {

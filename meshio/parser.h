@@ -117,7 +117,8 @@ class SceneParser {
     // materials.cpp
     void material_directive(const Token& word, Lexer& lexer, bool named);
     void named_material(const Token& word, Lexer& lexer);
-    void texture_directive(const Token& word, Lexer& lexer);
+    // textures.cpp
+    void texture_directive(const Token& word, Lexer& lexer, const std::string& base_dir);
 
     // Helpers shared by the files above.
     Token expect_string(Lexer& lexer, const Token& word, const char* what);

@@ -43,6 +43,10 @@ float srgb_encode(float linear) {
     return 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;
 }
 
+float srgb_decode(float v) {
+    return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+}
+
 uint8_t srgb_encode_8bit(float linear) {
     return quantise(srgb_encode(linear));
 }

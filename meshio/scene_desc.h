@@ -97,11 +97,25 @@ struct CameraDesc {
     SourceLoc loc;
 };
 
-// Constant textures by name; pbrt-v4 keeps float and spectrum textures in separate namespaces.
+// An image of an imagemap texture, linear rgb (8-bit files decoded from their encoding; a float
+// texture's image holds the mean of the channels in all three).
+struct TextureImage {
+    int width = 0, height = 0;
+    std::vector<float> rgb; // 3 * width * height, row-major from the top-left
+    std::string path;
+};
+
+// Textures by name; pbrt-v4 keeps float and spectrum textures in separate namespaces. Constant
+// textures are also kept by value (materials bake them in); every texture is a node of `nodes`,
+// which a Material's tex_* fields index (1-based). Nodes are only appended, so materials defined
+// before a texture is redefined (an edit) keep the node they were made with.
 struct TextureTable {
-    std::map<std::string, float> floats;
-    std::map<std::string, float3> spectra;
+    std::map<std::string, float> floats;                     // constant float textures
+    std::map<std::string, float3> spectra;                   // constant spectrum textures
+    std::map<std::string, uint> float_nodes, spectrum_nodes; // every texture -> index in nodes
     std::map<std::string, SourceLoc> locs; // "float:name" / "spectrum:name" -> definition
+    std::vector<TexNode> nodes;            // TexNode.image indexes images
+    std::vector<std::shared_ptr<const TextureImage>> images;
 };
 
 struct SceneDesc {

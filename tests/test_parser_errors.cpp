@@ -175,8 +175,8 @@ const BadScene kCorpus[] = {
      2, 20},
     {W "Material \"diffuse\" \"texture reflectance\" \"nope\"",
      "names the texture \"nope\", which is not a defined spectrum texture", 2, 20},
-    {W "Texture \"t\" \"float\" \"imagemap\"", "texture class \"imagemap\" is not supported", 2,
-     21},
+    {W "Texture \"t\" \"float\" \"fbm\"", "texture class \"fbm\" is not supported", 2, 21},
+    {W "Texture \"t\" \"float\" \"imagemap\"", "needs the parameter \"string filename\"", 2, 21},
     {W "Texture \"t\" \"vector\" \"constant\"", "texture type \"vector\" is not supported", 2, 13},
     {W "Texture \"t\" \"float\" \"constant\" \"float value\" -1\n"
        "Material \"conductor\" \"texture roughness\" \"t\"",

@@ -232,7 +232,7 @@ TEST_CASE("lenient loading substitutes and skips with warnings", "[parser]") {
     std::string text = world(
         "MakeNamedMaterial \"coat\" \"string type\" \"subsurface\" \"rgb reflectance\" [ 1 0 0 "
         "]\n"
-        "Texture \"img\" \"spectrum\" \"imagemap\" \"string filename\" \"a.png\"\n"
+        "Texture \"img\" \"spectrum\" \"fbm\" \"integer octaves\" 8\n"
         "MakeNamedMaterial \"t\" \"string type\" \"diffuse\" \"texture reflectance\" \"img\"\n"
         "Shape \"curve\" \"float width\" 2\n"
         "MakeNamedMedium \"fog\" \"string type\" \"homogeneous\"\n"
@@ -242,7 +242,7 @@ TEST_CASE("lenient loading substitutes and skips with warnings", "[parser]") {
     check_rgb(named(s, "t").reflectance, 0.5f, 0.5f, 0.5f);
     CHECK(s.meshes.empty());
     CHECK(has_warning(s, "test.pbrt:2:26: warning: material type \"subsurface\""));
-    CHECK(has_warning(s, "test.pbrt:3:26: warning: texture class \"imagemap\" is not supported"));
+    CHECK(has_warning(s, "test.pbrt:3:26: warning: texture class \"fbm\" is not supported"));
     CHECK(has_warning(s, "test.pbrt:5:7: warning: Shape \"curve\" is not supported"));
     CHECK(has_warning(s, "test.pbrt:6:1: warning: MakeNamedMedium: participating media"));
     CHECK(has_warning(s, "test.pbrt:7:1: warning: MediumInterface: participating media"));

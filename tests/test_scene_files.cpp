@@ -207,12 +207,16 @@ TEST_CASE("shared coffee/scene-v4.pbrt loads without --lenient, with its PLY mes
     for (const std::string& w : s.warnings)
         CHECK(w.find("material") == std::string::npos); // nothing substituted
 
-    // 4 spp at 64x64 (maxdepth as the file: 17): finite everywhere and not black.
+    // 8 spp at 96x120 (maxdepth as the file: 17; under a second): finite everywhere and not
+    // black, and no sample was dropped as NaN or infinite (the kernel drops them, so the mean
+    // alone would not tell). Grazing chains of reflections on the orange cup's alpha-0.001 coat
+    // once overflowed the path sampler's products, in about 1 sample in 12 000: this render had 7.
     SceneOverrides small;
-    small.width = 64;
-    small.height = 64;
-    RenderedImage img = test::render_desc(s, 4, 7, small);
-    REQUIRE(img.mean.size() >= size_t(64 * 64 * 3));
+    small.width = 96;
+    small.height = 120;
+    RenderedImage img = test::render_desc(s, 8, 7, small);
+    REQUIRE(img.mean.size() >= size_t(96 * 120 * 3));
+    CHECK(img.nonfinite_samples == 0);
     double sum = 0.0;
     size_t nonfinite = 0;
     for (float v : img.mean) {

@@ -21,6 +21,15 @@
 // Running state per scene s along the traced path: T[s] = prod f_s |cos| (throughput, dual),
 // P[s] = prod_{i<=current} pdf_s(w_i), P_prev[s] = the same product without the last factor, and
 // prev_delta[s] = "the previous vertex is pure delta in s".
+//
+// All three are stored divided by one common running scale (the same for every scene and
+// technique), which cancels in every contribution g / denom: after each bounce they are divided
+// by the largest new P[s].v, so max_s P[s].v = 1 and each stored T[s] is at most the raw ratio
+// T[s] / P[s], the scene's own throughput over its pdf (with one scene, T is exactly the usual
+// prod f |cos| / pdf and P = 1). The raw products do not fit a float: a near-specular rough lobe
+// (GGX alpha 0.001, the coffee scene's coateddiffuse) has f and pdf of 1e5 to 1e7 per bounce at
+// grazing angles, so after about 8 such bounces both overflow, and g / denom = inf / inf was NaN
+// although the ratio itself is close to 1.
 #ifndef MLTEDIT_PATH_SAMPLER_H
 #define MLTEDIT_PATH_SAMPLER_H
 
@@ -143,6 +152,14 @@ MLT_FN PathResult trace_path(const SceneView* sc, const SampleSource* src, uint 
         } else {
             mat[1] = mat[0];
         }
+        // --- textures (texture.h): textured parameters take their values at the hit's uv, each
+        // scene from its own material. `same` materials are identical, textures included.
+        material_apply_textures(&mat[0], &sc->tex, sp.uv);
+        if (same)
+            mat[1] = mat[0];
+        else
+            material_apply_textures(&mat[1], &sc->tex, sp.uv);
+        // --- end textures
         int nondelta[MLT_MAX_SCENES];
         nondelta[0] = bsdf_has_nondelta(&mat[0]);
         nondelta[1] = same ? nondelta[0] : bsdf_has_nondelta(&mat[1]);
@@ -195,11 +212,22 @@ MLT_FN PathResult trace_path(const SceneView* sc, const SampleSource* src, uint 
         }
         if (pdf[r].v == 0.0f) break;
         float cos_wi = fabs(bs.wi.z);
+        // The common scale (header comment): the largest new P[s].v. It is 0 only if every new
+        // product underflowed (two scenes whose pdfs differ by more than the float range); there
+        // is then nothing to normalise and the scale stays as it is.
+        DualF P_new[MLT_MAX_SCENES];
+        float lambda = 0.0f;
+        for (uint s = 0; s < ns; ++s) {
+            P_new[s] = dual_mul(P[s], pdf[s]);
+            lambda = fmax(lambda, P_new[s].v);
+        }
+        if (!(lambda > 0.0f)) lambda = 1.0f;
         int alive = 0;
         for (uint s = 0; s < ns; ++s) {
-            T[s] = dual_rgb_scale(dual_rgb_mul(T[s], f[s]), cos_wi);
-            P_prev[s] = P[s];
-            P[s] = dual_mul(P[s], pdf[s]);
+            DualRGB t = dual_rgb_scale(dual_rgb_mul(T[s], f[s]), cos_wi);
+            T[s] = dual_rgb(t.n, t.v / lambda);
+            P_prev[s] = dual_f(P[s].n, P[s].v / lambda);
+            P[s] = dual_f(P_new[s].n, P_new[s].v / lambda);
             prev_delta[s] = !nondelta[s];
             alive |= !dual_rgb_is_zero(T[s]);
         }

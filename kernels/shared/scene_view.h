@@ -3,6 +3,7 @@
 #ifndef MLTEDIT_SCENE_VIEW_H
 #define MLTEDIT_SCENE_VIEW_H
 
+#include "texture.h"
 #include "types.h"
 
 typedef struct {
@@ -20,6 +21,9 @@ typedef struct {
     const MLT_GLOBAL uint* edited;
     // The infinite light's environment map (envmap.h), or one unused float when it has none.
     const MLT_GLOBAL float* envmap;
+    // Texels, images and texture nodes of S and T together (texture.h); Material.tex_* index
+    // the nodes.
+    TextureView tex;
 } SceneView;
 
 #ifdef __OPENCL_C_VERSION__
@@ -30,7 +34,8 @@ typedef struct {
         __global const Vertex *verts, __global const Sphere *spheres,                              \
         __global const Light *lights, __global const float *light_cdf,                             \
         __global const Material *materials_s, __global const Material *materials_t,                \
-        __global const uint *edited, __global const float *envmap
+        __global const uint *edited, __global const float *envmap, __global const float *texels,   \
+        __global const TexImage *tex_images, __global const TexNode *tex_nodes
 
 MLT_FN SceneView scene_view_make(SceneInfo info, __global const BvhNode* nodes,
                                  __global const Primitive* prims, __global const Vertex* verts,
@@ -38,7 +43,9 @@ MLT_FN SceneView scene_view_make(SceneInfo info, __global const BvhNode* nodes,
                                  __global const float* light_cdf,
                                  __global const Material* materials_s,
                                  __global const Material* materials_t, __global const uint* edited,
-                                 __global const float* envmap) {
+                                 __global const float* envmap, __global const float* texels,
+                                 __global const TexImage* tex_images,
+                                 __global const TexNode* tex_nodes) {
     SceneView sc;
     sc.info = info;
     sc.nodes = nodes;
@@ -51,12 +58,15 @@ MLT_FN SceneView scene_view_make(SceneInfo info, __global const BvhNode* nodes,
     sc.materials_t = materials_t;
     sc.edited = edited;
     sc.envmap = envmap;
+    sc.tex.texels = texels;
+    sc.tex.images = tex_images;
+    sc.tex.nodes = tex_nodes;
     return sc;
 }
 
 #define MLT_SCENE_VIEW()                                                                           \
     scene_view_make(info, nodes, prims, verts, spheres, lights, light_cdf, materials_s,            \
-                    materials_t, edited, envmap)
+                    materials_t, edited, envmap, texels, tex_images, tex_nodes)
 #endif
 
 #endif // MLTEDIT_SCENE_VIEW_H

@@ -46,6 +46,8 @@ MLT_FN SurfacePoint surface_at_triangle(const MLT_GLOBAL Primitive* prim,
     sp.ng = ng;
     sp.uv = make_float2(v0->uv[0] * b0 + v1->uv[0] * hit.b1 + v2->uv[0] * hit.b2,
                         v0->uv[1] * b0 + v1->uv[1] * hit.b1 + v2->uv[1] * hit.b2);
+    // pbrt-v4's default uv of a triangle without them: (0,0), (1,0), (1,1) at its corners.
+    if (!(prim->flags & MLT_PRIM_HAS_UV)) sp.uv = make_float2(hit.b1 + hit.b2, hit.b2);
     return sp;
 }
 

@@ -15,6 +15,7 @@
 // Primitive flags.
 #define MLT_PRIM_HAS_NORMALS 1u // triangle: vertices carry shading normals
 #define MLT_PRIM_FLIP_NORMAL 2u // ReverseOrientation xor a handedness-swapping transform
+#define MLT_PRIM_HAS_UV 4u      // triangle: vertices carry uv; else pbrt-v4's (0,0), (1,0), (1,1)
 
 // A BVH node, 32 bytes. Interior nodes (count == 0) have children left_first and left_first + 1;
 // leaves hold primitives [left_first, left_first + count) of the reordered primitive array.
@@ -65,7 +66,7 @@ typedef struct {
 // Below this GGX alpha a surface is treated as perfectly smooth, as pbrt-v4's EffectivelySmooth().
 #define MLT_SMOOTH_ALPHA 1e-3f
 
-// Resolved material parameters, 112 bytes. Roughness is already remapped (remaproughness) and
+// Resolved material parameters, 128 bytes. Roughness is already remapped (remaproughness) and
 // stored as GGX alpha. The *_pad lanes and the fields a type does not use stay zero, so two
 // materials compare equal bytewise exactly when their definitions agree (the edit logic relies on
 // that).
@@ -88,8 +89,55 @@ typedef struct {
     float mix_amount; // mix: probability of choosing mix_b (pbrt-v4 "amount")
     uint mix_a;       // mix: material index chosen with probability 1 - mix_amount
     uint mix_b;       // mix: material index chosen with probability mix_amount
+    // Textured parameters (texture.h): 1 + the index of a TexNode whose value at the hit's uv
+    // replaces the field, or 0 for none (so a zeroed Material has no textures). Resolved per hit
+    // by material_apply_textures.
+    uint tex_reflectance; // rgb -> reflectance, clamped to [0, 1]
+    uint tex_alpha_x;     // float roughness -> alpha_x (remapped when tex_flags says so)
+    uint tex_alpha_y;     // float roughness -> alpha_y
+    uint tex_flags;       // MLT_MAT_TEX_* bits
     uint pad[2];
 } Material;
+
+// Material.tex_flags: a textured roughness becomes alpha = sqrt(roughness) (remaproughness).
+#define MLT_MAT_TEX_REMAP_ROUGHNESS 1u
+
+// ---------------------------------------------------------------------------------- textures
+// Texture nodes (texture.h), pbrt-v4's texture classes. A node's children precede it in the node
+// table (pbrt textures may only use textures defined before them), and a texture tree nests at
+// most MLT_TEX_MAX_DEPTH nodes deep, so that the kernels evaluate it with a fixed-size stack.
+#define MLT_TEX_CONSTANT 0u // value
+#define MLT_TEX_IMAGE 1u    // image (TexImage index), wrap, invert, scale (in value[0]), mapping
+#define MLT_TEX_SCALE 2u    // child[0] * child[1]
+#define MLT_TEX_MIX 3u      // (1 - child[2]) * child[0] + child[2] * child[1]
+#define MLT_TEX_CHECKER 4u  // child[0] where floor(s) + floor(t) is even, else child[1]
+
+#define MLT_TEX_WRAP_REPEAT 0u
+#define MLT_TEX_WRAP_CLAMP 1u
+#define MLT_TEX_WRAP_BLACK 2u
+
+#define MLT_TEX_MAX_DEPTH 8u
+
+// A texture node, 64 bytes. Float textures keep their value in all three lanes.
+typedef struct {
+    uint type;     // MLT_TEX_*
+    uint image;    // image: index into the TexImage table
+    uint wrap;     // image: MLT_TEX_WRAP_*
+    uint invert;   // image: 1 -> max(0, 1 - value) (after the scale)
+    uint child[3]; // scale, mix, checkerboard: node indices (see the types above)
+    uint pad;
+    float value[4];   // constant: rgb + pad; image: value[0] = scale
+    float mapping[4]; // image, checkerboard: s = mapping[0] u + mapping[2], t = mapping[1] v +
+                      // mapping[3] (pbrt-v4 uscale, vscale, udelta, vdelta)
+} TexNode;
+
+// An image of the texel buffer, 16 bytes: width * height texels (4 floats each, linear rgb and a
+// zero pad) from texel `offset`, row-major from the top-left.
+typedef struct {
+    uint offset;
+    uint width, height;
+    uint pad;
+} TexImage;
 
 // ------------------------------------------------------------------------------------ lights
 #define MLT_LIGHT_AREA 0u     // an emitting triangle or sphere (Primitive index in prim)

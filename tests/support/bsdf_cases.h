@@ -10,6 +10,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 namespace mltedit::test {
 
@@ -142,6 +143,35 @@ inline Material diffuse_transmission_material(float3 reflectance, float3 transmi
     set3(m.reflectance, reflectance);
     set3(m.tint, transmittance);
     return m;
+}
+
+// Silver: pbrt's metal-Ag-eta and metal-Ag-k as the scene loader reduces them to RGB.
+inline float3 silver_eta() {
+    return make_float3(0.155265f, 0.116723f, 0.138381f);
+}
+
+inline float3 silver_k() {
+    return make_float3(4.82834f, 3.12225f, 2.14695f);
+}
+
+// The coffee scene's materials (shared/scenes/coffee/scene-v4.pbrt), as the loader resolves them:
+// coateddiffuse with alpha 0.001 (remaproughness false: just rough, not a delta) and 0.1, smooth
+// glass, smooth silver and the lights' diffuse.
+struct NamedMaterial {
+    std::string name;
+    Material m;
+};
+
+inline std::vector<NamedMaterial> coffee_materials() {
+    return {{"Plastic_Orange", coated_diffuse_material(make_float3(1.0f, 0.378676f, 0.013473f),
+                                                       1.5f, 0.001f, 0.001f)},
+            {"Plastic_Black",
+             coated_diffuse_material(make_float3(0.00631f, 0.00631f, 0.00631f), 1.5f, 0.1f, 0.1f)},
+            {"Floor", coated_diffuse_material(make_float3(0.578596f, 0.578596f, 0.578596f), 1.5f,
+                                              0.001f, 0.001f)},
+            {"Glass", dielectric_material(1.5f, 0.0f, 0.0f)},
+            {"Metal", conductor_material(0.0f, 0.0f, silver_eta(), silver_k())},
+            {"light diffuse", diffuse_material(make_float3(0.5f, 0.5f, 0.5f))}};
 }
 
 // A material and an outgoing direction, with a name for the test log.

@@ -1,0 +1,111 @@
+// texture_image.cpp: imagemap images (texture_image.h).
+#include "texture_image.h"
+
+#include "image_io.h"
+
+#include <stb_image.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+namespace mltedit {
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return (char)std::tolower(c); });
+    return ext;
+}
+
+float decode(float v, ImageEncoding e) {
+    if (e.kind == ImageEncoding::Linear) return v;
+    if (e.kind == ImageEncoding::Gamma) return std::pow(v, e.gamma);
+    return srgb_decode(v);
+}
+
+// 8- or 16-bit images through stb_image, always as 3 channels, decoded by a lookup table (every
+// code decodes to one value).
+void read_integer_image(const std::string& path, const SourceLoc& where, ImageEncoding encoding,
+                        TextureImage& image) {
+    int w = 0, h = 0, channels = 0;
+    bool sixteen = stbi_is_16_bit(path.c_str()) != 0;
+    void* data = sixteen ? (void*)stbi_load_16(path.c_str(), &w, &h, &channels, 3)
+                         : (void*)stbi_load(path.c_str(), &w, &h, &channels, 3);
+    if (!data)
+        throw SceneError(where,
+                         "cannot read the texture image '" + path + "': " + stbi_failure_reason());
+    image.width = w, image.height = h;
+    image.rgb.resize(size_t(3) * w * h);
+    const int levels = sixteen ? 65536 : 256;
+    std::vector<float> table(levels);
+    for (int i = 0; i < levels; ++i)
+        table[i] = decode(float(i) / float(levels - 1), encoding);
+    for (size_t i = 0; i < image.rgb.size(); ++i)
+        image.rgb[i] =
+            sixteen ? table[((const uint16_t*)data)[i]] : table[((const uint8_t*)data)[i]];
+    stbi_image_free(data);
+}
+
+void read_hdr(const std::string& path, const SourceLoc& where, TextureImage& image) {
+    int w = 0, h = 0, channels = 0;
+    float* data = stbi_loadf(path.c_str(), &w, &h, &channels, 3);
+    if (!data)
+        throw SceneError(where,
+                         "cannot read the texture image '" + path + "': " + stbi_failure_reason());
+    image.width = w, image.height = h;
+    image.rgb.assign(data, data + size_t(3) * w * h);
+    stbi_image_free(data);
+}
+
+void read_exr_image(const std::string& path, const SourceLoc& where, TextureImage& image) {
+    Image exr;
+    try {
+        exr = read_exr(path);
+    } catch (const ImageError& e) {
+        throw SceneError(where, std::string("cannot read the texture image: ") + e.what());
+    }
+    const ImageLayer* main = exr.find_layer("");
+    if (!main)
+        throw SceneError(where, "the texture image '" + path +
+                                    "' has no R, G, B channels (expected an RGB image)");
+    image.width = exr.width, image.height = exr.height;
+    image.rgb = main->rgb;
+}
+
+} // namespace
+
+std::shared_ptr<const TextureImage> load_texture_image(const std::string& path,
+                                                       const SourceLoc& where,
+                                                       ImageEncoding encoding, bool mean_channels) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw SceneError(where, "texture image '" + path + "' does not exist");
+    auto image = std::make_shared<TextureImage>();
+    image->path = path;
+    const std::string ext = lower_extension(path);
+    if (ext == ".exr")
+        read_exr_image(path, where, *image);
+    else if (ext == ".hdr")
+        read_hdr(path, where, *image);
+    else if (ext == ".png" || ext == ".tga" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp")
+        read_integer_image(path, where, encoding, *image);
+    else
+        throw SceneError(where, "texture image '" + path + "' has an unsupported format " +
+                                    "(expected .png, .tga, .jpg, .jpeg, .bmp, .hdr or .exr)");
+    if (image->width <= 0 || image->height <= 0)
+        throw SceneError(where, "texture image '" + path + "' has no pixels");
+    for (float& v : image->rgb)
+        v = std::isfinite(v) && v > 0 ? v : 0.0f; // pbrt-v4 ClampZero; NaN and inf become 0
+    if (mean_channels) {
+        for (size_t i = 0; i + 2 < image->rgb.size(); i += 3) {
+            float m = (image->rgb[i] + image->rgb[i + 1] + image->rgb[i + 2]) / 3.0f;
+            image->rgb[i] = image->rgb[i + 1] = image->rgb[i + 2] = m;
+        }
+    }
+    return image;
+}
+
+} // namespace mltedit
