@@ -3,7 +3,8 @@
 #
 #   ./setup.sh demo    re-render the bundled Cornell box with a gold tall box
 #                      -> out/cornell-box-gold.exr and .png                          (README command 1)
-#   ./setup.sh test    run the test suite                                             (README command 2)
+#   ./setup.sh test    run the test suite, then the benchmark guard bench/quality --quick
+#                                                                                     (README command 2)
 #   ./setup.sh build   install and build only
 #
 # Idempotent: packages already installed are not touched, and the build is incremental.
@@ -12,7 +13,7 @@ cd "$(dirname "$0")"
 
 PACKAGES=(cmake make g++ clang pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers
           opencl-clhpp-headers clinfo libopenmesh-dev libopenexr-dev libimath-dev catch2 libstb-dev
-          libcli11-dev libfmt-dev)
+          libcli11-dev libfmt-dev python3)
 
 install_missing() {
     local missing=()
@@ -45,7 +46,13 @@ demo)
 test)
     install_missing
     build
-    cd build && ctest --output-on-failure --timeout 900 -j2
+    (cd build && ctest --output-on-failure --timeout 900 -j2)
+    # The methods' ordering on the committed 64x64 references (bench/README.md, "The CI guard"),
+    # with kernel caches in a scratch folder like the tests'.
+    scratch=$(mktemp -d)
+    trap 'rm -rf "$scratch"' EXIT
+    MLTEDIT_CACHE_DIR=$scratch POCL_CACHE_DIR=$scratch/pocl \
+        bench/quality --quick --baselines pssmlt,rjn16-mlt --build build
     ;;
 build)
     install_missing

@@ -13,7 +13,8 @@
 #   SWEEP       chain counts of the sweep on the Cornell box [1024,4096,16384,65536]
 #   VEACH_RES   veach-mis resolution: its 1280x720 scaled by 1/4 [320x180]
 #   OUTPUT      the markdown file [<repo>/bench/results/throughput.md]
-#   DEVICE      OpenCL device passed as --device [default device]
+#   DEVICE      OpenCL device passed as --device, or "all": every device `mltedit devices`
+#               lists, one report each (throughput-<index>.md when there are several) [all]
 # Cost: about 1.45 M traced paths per unit of SPP plus ~40 s of fixed cost (bootstraps, warm-ups,
 # scene loads): SPP=32 takes about 5 minutes on 2 PoCL CPU cores at ~0.2 M paths/s.
 set -euo pipefail
@@ -29,8 +30,21 @@ SPP=${SPP:-32}
 SWEEP=${SWEEP:-1024,4096,16384,65536}
 VEACH_RES=${VEACH_RES:-320x180}
 OUTPUT=${OUTPUT:-$ROOT/bench/results/throughput.md}
-DEVICE=${DEVICE:-}
+DEVICE=${DEVICE:-all}
 MAXDEPTH=5
+if [[ $DEVICE == all ]]; then
+    [[ -x $BUILD_DIR/mltedit ]] || { echo "run_throughput.sh: $BUILD_DIR/mltedit is missing" >&2; exit 1; }
+    mapfile -t INDICES < <("$BUILD_DIR/mltedit" devices | sed -n 's/^\[\([0-9]*\)\] .*/\1/p')
+    [[ ${#INDICES[@]} -gt 0 ]] || { echo "run_throughput.sh: no OpenCL device" >&2; exit 1; }
+    if [[ ${#INDICES[@]} -eq 1 ]]; then
+        DEVICE=${INDICES[0]}
+    else
+        for i in "${INDICES[@]}"; do
+            DEVICE=$i OUTPUT=${OUTPUT%.md}-$i.md "$0"
+        done
+        exit 0
+    fi
+fi
 
 die() {
     echo "run_throughput.sh: error: $*" >&2
@@ -39,10 +53,11 @@ die() {
 
 PT=$BUILD_DIR/bench_pathtrace
 MLT=$BUILD_DIR/bench_mlt
-for bin in "$PT" "$MLT"; do
+POST=$BUILD_DIR/bench_postprocess
+for bin in "$PT" "$MLT" "$POST"; do
     [[ -x $bin ]] || die "$bin is missing: build it with
     cmake -S $ROOT -B $BUILD_DIR -DCMAKE_BUILD_TYPE=Release &&
-    cmake --build $BUILD_DIR --target bench_pathtrace bench_mlt"
+    cmake --build $BUILD_DIR --target bench_pathtrace bench_mlt bench_postprocess"
 done
 CORNELL=$ROOT/scenes/cornell-box/scene.pbrt
 VEACH=$SCENES_DIR/veach-mis/scene-v4.pbrt
@@ -93,6 +108,9 @@ run veach-mis/glossy-rough "$MLT" "$VEACH" --edit "$ROOT/scenes/veach-mis/edit-g
     --resolution "$VEACH_RES" --spp "$SPP" --maxdepth $MAXDEPTH "${DEV_ARGS[@]}"
 run cornell/sweep "$MLT" "$CORNELL" --resolution 256x256 --spp "$SPP" --maxdepth $MAXDEPTH \
     --chains-sweep "$SWEEP" "${DEV_ARGS[@]}"
+for res in 256x256 1024x1024; do
+    run postprocess "$POST" --resolution $res --repeat 3 "${DEV_ARGS[@]}"
+done
 ELAPSED=$(($(date +%s) - START))
 
 # ------------------------------------------------------------------------------ the report
@@ -195,6 +213,20 @@ mkdir -p "$(dirname "$OUTPUT")"
             "$(mega "$(kv "$l" mutations_per_s_with_bootstrap)") | $(kv "$l" mlt_over_pt) |" \
             "$(kv "$l" state_bytes) | $(kv "$l" acceptance_large) / $(kv "$l" acceptance_small) |" \
             "$(kv "$l" peak_rss_mib) |"
+    done
+    echo
+    echo "## NL-means and blend (bench_postprocess, best of 3)"
+    echo
+    echo "The NL-means filter of the 6 unique 3x3 covariance entries per pixel (OpenCL, 7x7 window,"
+    echo "3x3 patch) and the host blend (assemble Σ, Cholesky solve, weights; one host thread)."
+    echo
+    echo "| resolution | NL-means s | NL-means pixels/s | blend s | blend pixels/s |"
+    echo "|---|---|---|---|---|"
+    for entry in "${LINES[@]}"; do
+        l=${entry#*|}
+        [[ $(kv "$l" run) == postprocess ]] || continue
+        echo "| $(kv "$l" resolution) | $(kv "$l" nlm_seconds) | $(mega "$(kv "$l" nlm_pixels_per_s)") |" \
+            "$(kv "$l" blend_seconds) | $(mega "$(kv "$l" blend_pixels_per_s)") |"
     done
     echo
     echo "## Commands and raw output"
