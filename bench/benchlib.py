@@ -45,11 +45,12 @@ def read_cases(path, only=None):
             if len(cols) != 5:
                 sys.exit(f"{path}:{lineno}: expected 'name scene edit WxH maxdepth', got {line!r}")
             case = Case(*cols)
+            if only is not None and case.name not in only:
+                continue
             for p in (case.scene, case.edit):
                 if not os.path.isfile(p):
                     sys.exit(f"{path}:{lineno}: {p} does not exist")
-            if only is None or case.name in only:
-                cases.append(case)
+            cases.append(case)
     if only:
         missing = set(only) - {c.name for c in cases}
         if missing:
