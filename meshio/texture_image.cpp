@@ -13,13 +13,6 @@ namespace mltedit {
 
 namespace {
 
-std::string lower_extension(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return (char)std::tolower(c); });
-    return ext;
-}
-
 float decode(float v, ImageEncoding e) {
     if (e.kind == ImageEncoding::Linear) return v;
     if (e.kind == ImageEncoding::Gamma) return std::pow(v, e.gamma);
@@ -28,15 +21,15 @@ float decode(float v, ImageEncoding e) {
 
 // 8- or 16-bit images through stb_image, always as 3 channels, decoded by a lookup table (every
 // code decodes to one value).
-void read_integer_image(const std::string& path, const SourceLoc& where, ImageEncoding encoding,
-                        TextureImage& image) {
+void read_integer_image(const std::string& path, const SourceLoc& where, const std::string& what,
+                        ImageEncoding encoding, RgbFile& image) {
     int w = 0, h = 0, channels = 0;
     bool sixteen = stbi_is_16_bit(path.c_str()) != 0;
     void* data = sixteen ? (void*)stbi_load_16(path.c_str(), &w, &h, &channels, 3)
                          : (void*)stbi_load(path.c_str(), &w, &h, &channels, 3);
     if (!data)
         throw SceneError(where,
-                         "cannot read the texture image '" + path + "': " + stbi_failure_reason());
+                         "cannot read " + what + " '" + path + "': " + stbi_failure_reason());
     image.width = w, image.height = h;
     image.rgb.resize(size_t(3) * w * h);
     const int levels = sixteen ? 65536 : 256;
@@ -49,33 +42,53 @@ void read_integer_image(const std::string& path, const SourceLoc& where, ImageEn
     stbi_image_free(data);
 }
 
-void read_hdr(const std::string& path, const SourceLoc& where, TextureImage& image) {
+void read_hdr(const std::string& path, const SourceLoc& where, const std::string& what,
+              RgbFile& image) {
     int w = 0, h = 0, channels = 0;
     float* data = stbi_loadf(path.c_str(), &w, &h, &channels, 3);
     if (!data)
         throw SceneError(where,
-                         "cannot read the texture image '" + path + "': " + stbi_failure_reason());
+                         "cannot read " + what + " '" + path + "': " + stbi_failure_reason());
     image.width = w, image.height = h;
     image.rgb.assign(data, data + size_t(3) * w * h);
     stbi_image_free(data);
 }
 
-void read_exr_image(const std::string& path, const SourceLoc& where, TextureImage& image) {
+void read_exr_image(const std::string& path, const SourceLoc& where, const std::string& what,
+                    RgbFile& image) {
     Image exr;
     try {
         exr = read_exr(path);
     } catch (const ImageError& e) {
-        throw SceneError(where, std::string("cannot read the texture image: ") + e.what());
+        throw SceneError(where, "cannot read " + what + ": " + e.what());
     }
     const ImageLayer* main = exr.find_layer("");
     if (!main)
-        throw SceneError(where, "the texture image '" + path +
-                                    "' has no R, G, B channels (expected an RGB image)");
+        throw SceneError(where,
+                         what + " '" + path + "' has no R, G, B channels (expected an RGB image)");
     image.width = exr.width, image.height = exr.height;
     image.rgb = main->rgb;
 }
 
 } // namespace
+
+std::string lower_extension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return (char)std::tolower(c); });
+    return ext;
+}
+
+void read_rgb_file(const std::string& path, const SourceLoc& where, const std::string& what,
+                   ImageEncoding encoding, RgbFile& image) {
+    const std::string ext = lower_extension(path);
+    if (ext == ".exr")
+        read_exr_image(path, where, what, image);
+    else if (ext == ".hdr")
+        read_hdr(path, where, what, image);
+    else
+        read_integer_image(path, where, what, encoding, image);
+}
 
 std::shared_ptr<const TextureImage> load_texture_image(const std::string& path,
                                                        const SourceLoc& where,
@@ -86,13 +99,13 @@ std::shared_ptr<const TextureImage> load_texture_image(const std::string& path,
     auto image = std::make_shared<TextureImage>();
     image->path = path;
     const std::string ext = lower_extension(path);
-    if (ext == ".exr")
-        read_exr_image(path, where, *image);
-    else if (ext == ".hdr")
-        read_hdr(path, where, *image);
-    else if (ext == ".png" || ext == ".tga" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp")
-        read_integer_image(path, where, encoding, *image);
-    else
+    if (ext == ".exr" || ext == ".hdr" || ext == ".png" || ext == ".tga" || ext == ".jpg" ||
+        ext == ".jpeg" || ext == ".bmp") {
+        RgbFile file;
+        read_rgb_file(path, where, "the texture image", encoding, file);
+        image->width = file.width, image->height = file.height;
+        image->rgb = std::move(file.rgb);
+    } else
         throw SceneError(where, "texture image '" + path + "' has an unsupported format " +
                                     "(expected .png, .tga, .jpg, .jpeg, .bmp, .hdr or .exr)");
     if (image->width <= 0 || image->height <= 0)

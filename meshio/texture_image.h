@@ -11,6 +11,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace mltedit {
 
@@ -18,6 +19,21 @@ struct ImageEncoding {
     enum Kind { SRGB, Linear, Gamma } kind = SRGB;
     float gamma = 1; // Gamma: encoded = linear^(1 / gamma), so linear = encoded^gamma
 };
+
+// The pixels of an image file, 3 floats per pixel, row-major from the top-left.
+struct RgbFile {
+    int width = 0, height = 0;
+    std::vector<float> rgb;
+};
+
+// Reads `path` by its extension: .exr (the main layer), .hdr, anything else through stb_image
+// decoded by `encoding`. Errors are SceneErrors at `where` naming `what` ("the texture image",
+// "the environment map") and the file. The callers check the extension list they accept first.
+void read_rgb_file(const std::string& path, const SourceLoc& where, const std::string& what,
+                   ImageEncoding encoding, RgbFile& image);
+
+// The extension of `path`, lower case, with its dot ("" when none).
+std::string lower_extension(const std::string& path);
 
 // Loads `path`; `mean_channels` (float textures) stores the mean of r, g, b in all three. Throws
 // SceneError at `where` when the file is missing, unreadable or of an unknown format.
