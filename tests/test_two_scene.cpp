@@ -77,6 +77,26 @@ void reference_difference(const SceneDesc& s, const SceneDesc& t, std::vector<fl
     }
 }
 
+// The difference chain's film against independent PT(T) - PT(S): every block and the image mean
+// (t-tests at alpha 0.01), no non-finite or clamped splat. Returns the reference mean.
+std::vector<float> check_difference_matches_pt(const SceneDesc& source, const SceneDesc& target,
+                                               uint32_t seed) {
+    std::vector<float> ref_mean, ref_var;
+    reference_difference(source, target, ref_mean, ref_var);
+    MltResult d =
+        test::mlt_desc(source, &target, chain_options(MLT_TARGET_DIFFERENCE, seed), small());
+    CHECK(d.stats.counts[MLT_STAT_NONFINITE] == 0);
+    CHECK(d.stats.counts[MLT_STAT_CLAMPED] == 0);
+    test::BlockTestResult blocks = test::block_t_test(d.film_a, ref_mean, ref_var, 32, 32, 8, 0.01);
+    INFO(blocks.first_failure);
+    CHECK(blocks.tested > 0);
+    CHECK(blocks.failures == 0);
+    test::BlockTestResult mean = test::image_mean_t_test(d.film_a, ref_mean, ref_var, 0.01);
+    INFO(mean.first_failure);
+    CHECK(mean.failures == 0);
+    return ref_mean;
+}
+
 } // namespace
 
 TEST_CASE("an edit that changes nothing gives a difference of exactly zero", "[two-scene]") {
@@ -119,20 +139,7 @@ TEST_CASE("the two-scene difference equals PT(T) - PT(S)", "[two-scene]") {
     uint32_t seed = 20;
     for (const Case& c : cases) {
         INFO(c.name);
-        std::vector<float> ref_mean, ref_var;
-        reference_difference(c.source, c.target, ref_mean, ref_var);
-        MltResult d = test::mlt_desc(c.source, &c.target,
-                                     chain_options(MLT_TARGET_DIFFERENCE, seed++), small());
-        CHECK(d.stats.counts[MLT_STAT_NONFINITE] == 0);
-        CHECK(d.stats.counts[MLT_STAT_CLAMPED] == 0);
-        test::BlockTestResult blocks =
-            test::block_t_test(d.film_a, ref_mean, ref_var, 32, 32, 8, 0.01);
-        INFO(blocks.first_failure);
-        CHECK(blocks.tested > 0);
-        CHECK(blocks.failures == 0);
-        test::BlockTestResult mean = test::image_mean_t_test(d.film_a, ref_mean, ref_var, 0.01);
-        INFO(mean.first_failure);
-        CHECK(mean.failures == 0);
+        check_difference_matches_pt(c.source, c.target, seed++);
     }
 }
 
@@ -237,20 +244,7 @@ TEST_CASE("the two-scene difference equals PT(T) - PT(S) for the layered, thin, 
     uint32_t seed = 60;
     for (const Case& c : cases) {
         INFO(c.name);
-        std::vector<float> ref_mean, ref_var;
-        reference_difference(c.source, c.target, ref_mean, ref_var);
-        MltResult d = test::mlt_desc(c.source, &c.target,
-                                     chain_options(MLT_TARGET_DIFFERENCE, seed++), small());
-        CHECK(d.stats.counts[MLT_STAT_NONFINITE] == 0);
-        CHECK(d.stats.counts[MLT_STAT_CLAMPED] == 0);
-        test::BlockTestResult blocks =
-            test::block_t_test(d.film_a, ref_mean, ref_var, 32, 32, 8, 0.01);
-        INFO(blocks.first_failure);
-        CHECK(blocks.tested > 0);
-        CHECK(blocks.failures == 0);
-        test::BlockTestResult mean = test::image_mean_t_test(d.film_a, ref_mean, ref_var, 0.01);
-        INFO(mean.first_failure);
-        CHECK(mean.failures == 0);
+        std::vector<float> ref_mean = check_difference_matches_pt(c.source, c.target, seed++);
         // The edit changes the image (a test that the edit reaches the kernels at all).
         double sum = 0.0;
         for (float v : ref_mean)
