@@ -94,6 +94,23 @@ SceneInfo furnace_info() {
     return info;
 }
 
+// The mean over pixel (x, y)'s footprint on the plane y = 0 of radiance(px, pz), by a 32 x 32
+// midpoint rule through the kernel's own camera code; NaN when a ray of the pixel sees the sky.
+template <class Radiance>
+double plane_footprint_mean(const SceneInfo& info, int x, int y, Radiance radiance) {
+    const int n = 32;
+    double sum = 0;
+    for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < n; ++i) {
+            Ray r = camera_ray(&info, make_float2(x + (i + 0.5f) / n, y + (j + 0.5f) / n));
+            if (r.d.y >= 0) return std::nan(""); // sees the sky: not tested
+            double t = -r.o.y / r.d.y;
+            sum += radiance(r.o.x + t * r.d.x, r.o.z + t * r.d.z);
+        }
+    }
+    return sum / (n * n);
+}
+
 } // namespace
 
 TEST_CASE("white furnace: an albedo-1 diffuse sphere under a uniform infinite light vanishes",
@@ -190,19 +207,10 @@ Shape "trianglemesh" "point3 P" [ -50 0 -50  50 0 -50  50 0 50  -50 0 50 ]
     // The expected pixel value averages L over the pixel's footprint: a 32 x 32 midpoint rule
     // through the kernel's own camera code.
     auto expected = [&](int x, int y, int) {
-        const int n = 32;
-        double sum = 0;
-        for (int j = 0; j < n; ++j) {
-            for (int i = 0; i < n; ++i) {
-                Ray r = camera_ray(&info, make_float2(x + (i + 0.5f) / n, y + (j + 0.5f) / n));
-                if (r.d.y >= 0) return std::nan(""); // sees the sky: not tested
-                double t = -r.o.y / r.d.y;
-                double px = r.o.x + t * r.d.x, pz = r.o.z + t * r.d.z;
-                double d2 = px * px + h * h + pz * pz;
-                sum += rho * I * h / (M_PI * d2 * std::sqrt(d2));
-            }
-        }
-        return sum / (n * n);
+        return plane_footprint_mean(info, x, y, [&](double px, double pz) {
+            double d2 = px * px + h * h + pz * pz;
+            return rho * I * h / (M_PI * d2 * std::sqrt(d2));
+        });
     };
     int tested = 0;
     int failures = z_test_pixels(img, expected, 0.01, &tested);
@@ -241,20 +249,12 @@ Shape "trianglemesh" "point3 P" [ -50 0 -50  50 0 -50  50 0 50  -50 0 50 ]
     };
     int lit = 0;
     auto expected = [&](int x, int y, int) {
-        const int n = 32;
-        double sum = 0;
-        for (int j = 0; j < n; ++j) {
-            for (int i = 0; i < n; ++i) {
-                Ray r = camera_ray(&info, make_float2(x + (i + 0.5f) / n, y + (j + 0.5f) / n));
-                if (r.d.y >= 0) return std::nan("");
-                double t = -r.o.y / r.d.y;
-                double px = r.o.x + t * r.d.x, pz = r.o.z + t * r.d.z;
-                double d2 = px * px + h * h + pz * pz, d = std::sqrt(d2);
-                sum += rho * I * h * smooth(h / d) / (M_PI * d2 * d);
-            }
-        }
-        if (sum > 0) ++lit;
-        return sum / (n * n);
+        double mean = plane_footprint_mean(info, x, y, [&](double px, double pz) {
+            double d2 = px * px + h * h + pz * pz, d = std::sqrt(d2);
+            return rho * I * h * smooth(h / d) / (M_PI * d2 * d);
+        });
+        if (mean > 0) ++lit;
+        return mean;
     };
     int tested = 0;
     int failures = z_test_pixels(img, expected, 0.01, &tested);
