@@ -1,5 +1,5 @@
-// test_shared_scenes.cpp: the shared public scenes (cornell-box, veach-mis; pbrt-v4 files, as
-// published) load unchanged and render: 4 spp at 64 x 64 give finite pixels only, and the image
+// test_shared_scenes.cpp: the shared public scenes (cornell-box, veach-mis, coffee; pbrt-v4 files,
+// as published) load unchanged and render: 4 spp at 64 x 64 give finite pixels only, and the image
 // mean of two seeds agrees within its noise.
 //
 // The scenes live outside the repository (MLTEDIT_SHARED_SCENES, ../shared/scenes from the source
@@ -55,7 +55,7 @@ ImageMean image_mean(const RenderedImage& img) {
 } // namespace
 
 TEST_CASE("shared scenes load unchanged and render finite, seed-stable images", "[shared]") {
-    for (const char* name : {"cornell-box", "veach-mis"}) {
+    for (const char* name : {"cornell-box", "veach-mis", "coffee"}) {
         INFO(name);
         const std::string path = kShared + "/" + name + "/scene-v4.pbrt";
         if (!std::filesystem::exists(path)) {
