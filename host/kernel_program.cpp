@@ -8,7 +8,8 @@ namespace mltedit {
 
 cl::Program build_kernel_program(Device& device, ProgramBuildStats* stats) {
     std::string source = assemble_kernel_program(embedded_kernel_entry_files());
-    return device.build_program(source, "", stats);
+    // -cl-kernel-arg-info: KernelArgs checks each argument against the declared type names.
+    return device.build_program(source, "-cl-kernel-arg-info", stats);
 }
 
 void run_kernel_1d(Device& device, cl::Kernel& kernel, size_t n) {

@@ -2,6 +2,7 @@
 // and its derivation are at the top of kernels/nlmeans.cl (ALGORITHM.md §5, "NL-means").
 #include "host/nlmeans.h"
 
+#include "host/kernel_args.h"
 #include "host/kernel_program.h"
 
 #include <fmt/format.h>
@@ -62,11 +63,13 @@ std::vector<float> nlmeans_filter(Device& device, const cl::Program& program,
     cl::Buffer guide = input(guide_rgb), var = input(guide_var_rgb), in = input(entries);
     cl::Buffer out(ctx, CL_MEM_WRITE_ONLY, entries.size() * sizeof(float));
     cl::Kernel kernel(program, "nlm_filter");
-    kernel.setArg(0, p);
-    kernel.setArg(1, guide);
-    kernel.setArg(2, var);
-    kernel.setArg(3, in);
-    kernel.setArg(4, out);
+    KernelArgs(kernel)
+        .value(p)
+        .buffer<float>(guide)
+        .buffer<float>(var)
+        .buffer<float>(in)
+        .buffer<float>(out)
+        .done();
     run_kernel_1d(device, kernel, (size_t)width * (size_t)height);
     std::vector<float> result(entries.size());
     device.queue().enqueueReadBuffer(out, CL_TRUE, 0, result.size() * sizeof(float), result.data());

@@ -32,12 +32,15 @@ RenderedImage render_path_traced(Device& device, const cl::Program& program,
     device.queue().enqueueFillBuffer(nonfinite, 0u, 0, pixels * sizeof(uint32_t));
 
     cl::Kernel k(program, "render_pt");
-    set_scene_args(k, scene);
-    const int a = kSceneKernelArgs; // the kernel's own arguments follow the scene's
-    k.setArg(a + 1, mean);
-    k.setArg(a + 2, m2);
-    k.setArg(a + 3, nonfinite);
-    k.setArg(a + 4, ray_count);
+    KernelArgs args(k);
+    args.scene(scene);
+    const size_t pass_arg = args.index_of_next();
+    args.value(PtPass{})
+        .buffer<cl_float4>(mean)
+        .buffer<cl_float4>(m2)
+        .buffer<uint32_t>(nonfinite)
+        .buffer<uint32_t>(ray_count)
+        .done();
 
     int per_pass = options.samples_per_pass > 0
                        ? options.samples_per_pass
@@ -49,7 +52,7 @@ RenderedImage render_path_traced(Device& device, const cl::Program& program,
         pass.seed = options.seed;
         pass.sample_begin = (uint)begin;
         pass.samples = (uint)std::min(per_pass, options.spp - begin);
-        k.setArg(a, pass);
+        args.reset(pass_arg, pass);
         run_kernel_1d(device, k, pixels);
         int done = begin + (int)pass.samples;
         progress.update((double)done / options.spp, fmt::format("{}/{} spp", done, options.spp));

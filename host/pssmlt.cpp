@@ -119,11 +119,7 @@ MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene&
     // 1. Bootstrap: I of every pool sample, then b_k and the start states on the host.
     auto t0 = Clock::now();
     cl::Kernel kb(program, "mlt_bootstrap");
-    set_scene_args(kb, scene);
-    const int a = kSceneKernelArgs;
-    kb.setArg(a, p);
-    kb.setArg(a + 1, importance);
-    kb.setArg(a + 2, targets);
+    KernelArgs(kb).scene(scene).value(p).buffer<float>(importance).buffer<float>(targets).done();
     run_kernel_1d(device, kb, (size_t)K * boot);
     std::vector<float> pool((size_t)K * boot);
     device.queue().enqueueReadBuffer(targets, CL_TRUE, 0, pool.size() * sizeof(float), pool.data());
@@ -152,33 +148,39 @@ MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene&
     device.queue().enqueueWriteBuffer(start, CL_TRUE, 0, chains * sizeof(uint32_t),
                                       start_index.data());
     cl::Kernel ki(program, "mlt_init");
-    set_scene_args(ki, scene);
-    ki.setArg(a, p);
-    ki.setArg(a + 1, importance);
-    ki.setArg(a + 2, start);
-    ki.setArg(a + 3, u_cur);
-    ki.setArg(a + 4, states);
+    KernelArgs(ki)
+        .scene(scene)
+        .value(p)
+        .buffer<float>(importance)
+        .buffer<uint32_t>(start)
+        .buffer<float>(u_cur)
+        .buffer<ChainState>(states)
+        .done();
     run_kernel_1d(device, ki, chains);
     res.seconds_bootstrap = seconds_since(t0);
 
     // 2. The chains, in launches of about 2^20 mutations for the progress line.
     t0 = Clock::now();
     cl::Kernel ks(program, "mlt_step");
-    set_scene_args(ks, scene);
-    ks.setArg(a + 1, importance);
-    ks.setArg(a + 2, u_cur);
-    ks.setArg(a + 3, u_prop);
-    ks.setArg(a + 4, states);
-    ks.setArg(a + 5, film_a);
-    ks.setArg(a + 6, film_b);
-    ks.setArg(a + 7, stats);
-    ks.setArg(a + 8, visits);
-    ks.setArg(a + 9, moments);
+    KernelArgs step_args(ks);
+    step_args.scene(scene);
+    const size_t params_arg = step_args.index_of_next();
+    step_args.value(p)
+        .buffer<float>(importance)
+        .buffer<float>(u_cur)
+        .buffer<float>(u_prop)
+        .buffer<ChainState>(states)
+        .buffer<cl_long>(film_a)
+        .buffer<cl_long>(film_b)
+        .buffer<uint32_t>(stats)
+        .buffer<uint32_t>(visits)
+        .buffer<cl_long>(moments)
+        .done();
     uint32_t per_launch = std::max<uint32_t>(1, (1u << 20) / (uint32_t)chains);
     Progress progress("mlt", o.quiet);
     for (uint32_t done = 0; done < mpc;) {
         p.mutations = std::min(per_launch, mpc - done);
-        ks.setArg(a, p);
+        step_args.reset(params_arg, p);
         run_kernel_1d(device, ks, chains);
         done += p.mutations;
         progress.update((double)done / mpc, fmt::format("{}/{} mutations per chain", done, mpc));

@@ -23,10 +23,13 @@ Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
         device.queue().enqueueFillBuffer(acc.back(), 0.0f, 0, bytes);
     }
     cl::Kernel k(program, "render_rjn16");
-    set_scene_args(k, scene);
-    const int a = kSceneKernelArgs;
+    KernelArgs args(k);
+    args.scene(scene);
+    const size_t pass_arg = args.index_of_next();
+    args.value(PtPass{});
     for (int i = 0; i < 5; ++i)
-        k.setArg(a + 1 + i, acc[i]);
+        args.buffer<cl_float4>(acc[i]);
+    args.done();
     // Half the paths of a path-tracing pass per launch: every sample is two traces.
     int per_pass = (int)std::clamp<size_t>((1u << 19) / std::max<size_t>(pixels, 1), 1, 64);
     Progress progress("rjn16", quiet);
@@ -36,7 +39,7 @@ Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
         pass.seed = seed;
         pass.sample_begin = (uint)begin;
         pass.samples = (uint)std::min(per_pass, spp - begin);
-        k.setArg(a, pass);
+        args.reset(pass_arg, pass);
         run_kernel_1d(device, k, pixels);
         int done = begin + (int)pass.samples;
         progress.update((double)done / spp, fmt::format("{}/{} spp", done, spp));

@@ -119,21 +119,21 @@ DeviceScene upload_scene(Device& device, const HostScene& host) {
     return d;
 }
 
-void set_scene_args(cl::Kernel& kernel, const DeviceScene& scene) {
-    kernel.setArg(0, scene.info);
-    kernel.setArg(1, scene.nodes);
-    kernel.setArg(2, scene.prims);
-    kernel.setArg(3, scene.verts);
-    kernel.setArg(4, scene.spheres);
-    kernel.setArg(5, scene.lights);
-    kernel.setArg(6, scene.light_cdf);
-    kernel.setArg(7, scene.materials_s);
-    kernel.setArg(8, scene.materials_t);
-    kernel.setArg(9, scene.edited);
-    kernel.setArg(10, scene.envmap);
-    kernel.setArg(11, scene.texels);
-    kernel.setArg(12, scene.tex_images);
-    kernel.setArg(13, scene.tex_nodes);
+void set_scene_args(KernelArgs& args, const DeviceScene& scene) {
+    args.value(scene.info)
+        .buffer<BvhNode>(scene.nodes)
+        .buffer<Primitive>(scene.prims)
+        .buffer<Vertex>(scene.verts)
+        .buffer<Sphere>(scene.spheres)
+        .buffer<Light>(scene.lights)
+        .buffer<float>(scene.light_cdf)
+        .buffer<Material>(scene.materials_s)
+        .buffer<Material>(scene.materials_t)
+        .buffer<uint32_t>(scene.edited)
+        .buffer<float>(scene.envmap)
+        .buffer<float>(scene.texels)
+        .buffer<TexImage>(scene.tex_images)
+        .buffer<TexNode>(scene.tex_nodes);
 }
 
 } // namespace mltedit

@@ -7,6 +7,7 @@
 
 #include "host/device.h"
 #include "host/geometry.h"
+#include "host/kernel_args.h"
 #include "host/texture_table.h"
 #include "meshio/scene_desc.h"
 
@@ -55,9 +56,8 @@ struct DeviceScene {
 
 DeviceScene upload_scene(Device& device, const HostScene& host);
 
-// Sets a kernel's scene arguments (MLT_SCENE_KERNEL_ARGS in kernels/shared/scene_view.h) at
-// indices [0, kSceneKernelArgs); the kernel's own arguments follow.
-constexpr int kSceneKernelArgs = 14;
-void set_scene_args(cl::Kernel& kernel, const DeviceScene& scene);
+// Sets a kernel's scene arguments (MLT_SCENE_KERNEL_ARGS in kernels/shared/scene_view.h) as the
+// next ones of `args` (KernelArgs::scene); the kernel's own arguments follow.
+void set_scene_args(KernelArgs& args, const DeviceScene& scene);
 
 } // namespace mltedit

@@ -2,6 +2,7 @@
 // host on every shared struct's size, come from the binary cache on a second build, and a broken
 // kernel fails with its build log.
 #include "host/device.h"
+#include "host/kernel_args.h"
 #include "host/kernel_program.h"
 #include "host/kernel_sources.h"
 #include "host/layout.h"
@@ -58,7 +59,7 @@ TEST_CASE("every kernel builds on the default device without warnings", "[kernel
     for (cl::Program* p : {&program, &again}) {
         cl::Buffer out(device.context(), CL_MEM_WRITE_ONLY, 64 * sizeof(uint32_t));
         cl::Kernel k(*p, "struct_sizes");
-        k.setArg(0, out);
+        KernelArgs(k).buffer<uint32_t>(out).done();
         run_kernel_1d(device, k, 1);
         std::vector<uint32_t> sizes(64);
         device.queue().enqueueReadBuffer(out, CL_TRUE, 0, 64 * sizeof(uint32_t), sizes.data());

@@ -4,6 +4,7 @@
 // class parses and its errors name file:line; a constant-colour imagemap renders as the same rgb
 // reflectance; and an edit that swaps a material's texture gives D = PT(T) - PT(S).
 #include "block_test.h"
+#include "host/kernel_args.h"
 #include "host/kernel_program.h"
 #include "host/texture_table.h"
 #include "kernels/shared/surface.h"
@@ -134,13 +135,15 @@ std::vector<float> device_eval(const TextureBuffers& t, uint root, const std::ve
     cl::Buffer uvs = buffer(uv.data(), uv.size() * sizeof(float));
     cl::Buffer out(device.context(), CL_MEM_WRITE_ONLY, size_t(4) * n * sizeof(float));
     cl::Kernel k(test::test_program(), "texture_probe");
-    k.setArg(0, texels);
-    k.setArg(1, images);
-    k.setArg(2, nodes);
-    k.setArg(3, root);
-    k.setArg(4, n);
-    k.setArg(5, uvs);
-    k.setArg(6, out);
+    KernelArgs(k)
+        .buffer<float>(texels)
+        .buffer<TexImage>(images)
+        .buffer<TexNode>(nodes)
+        .value<uint32_t>(root)
+        .value<uint32_t>(n)
+        .buffer<float>(uvs)
+        .buffer<float>(out)
+        .done();
     run_kernel_1d(device, k, n);
     std::vector<float> result(size_t(4) * n);
     device.queue().enqueueReadBuffer(out, CL_TRUE, 0, result.size() * sizeof(float), result.data());
