@@ -3,7 +3,7 @@
 #
 #   ./setup.sh demo    re-render the bundled Cornell box with a gold tall box
 #                      -> out/cornell-box-gold.exr and .png                          (README command 1)
-#   ./setup.sh test    run the test suite, then the benchmark guard bench/quality --quick
+#   ./setup.sh test    run the test suite, then the benchmark guard bench/quality.py --quick
 #                                                                                     (README command 2)
 #   ./setup.sh build   install and build only
 #
@@ -52,7 +52,7 @@ test)
     scratch=$(mktemp -d)
     trap 'rm -rf "$scratch"' EXIT
     MLTEDIT_CACHE_DIR=$scratch POCL_CACHE_DIR=$scratch/pocl \
-        bench/quality --quick --baselines pssmlt,rjn16-mlt --build build
+        bench/quality.py --quick --baselines pssmlt,rjn16-mlt --build build
     ;;
 build)
     install_missing

@@ -1,4 +1,4 @@
-"""benchlib.py: what bench/quality and bench/convergence share: running mltedit, reading its
+"""benchlib.py: what bench/quality.py and bench/convergence.py share: running mltedit, reading its
 figures, the case list, cached references and the statistics over seeds (ALGORITHM.md §6).
 
 Python 3 standard library only. Every mltedit command a script runs is echoed to stderr, and

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
-"""bench/convergence: RMSE against spp and against wall time, log-log, per method, for one case
-of bench/cases.txt (default: the Cornell-box gold edit), on the references bench/quality caches.
+"""bench/convergence.py: RMSE against spp and against wall time, log-log, per method, for one case
+of bench/cases.txt (default: the Cornell-box gold edit), on the references bench/quality.py caches.
 
-    bench/convergence                            # spp 32 .. 512, 2 seeds
-    bench/convergence --case veach-rough --spp 64 128 256 --seeds 3
+    bench/convergence.py                         # spp 32 .. 512, 2 seeds
+    bench/convergence.py --case veach-rough --spp 64 128 256 --seeds 3
 
 Writes bench/results/convergence-<case>.dat (one row per method and spp: mean RMSE over seeds,
 mean wall time) and, with gnuplot (apt install gnuplot-nox), bench/results/convergence-<case>.png
@@ -32,7 +32,7 @@ def main():
     ap.add_argument("--spp", type=int, nargs="+", default=[32, 64, 128, 256, 512])
     ap.add_argument("--seeds", type=int, default=2)
     ap.add_argument("--ref-spp", type=int, default=16384,
-                    help="spp of the cached references (bench/quality's --ref-factor x --spp)")
+                    help="spp of the cached references (bench/quality.py's --ref-factor x --spp)")
     ap.add_argument("--diff-spp", type=int, default=1024)
     ap.add_argument("--cache", default=os.path.join(os.path.expanduser("~"), ".cache", "mltedit",
                                                     "bench-quality"))
@@ -59,7 +59,7 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     dat = os.path.join(args.out, f"convergence-{case.name}.dat")
     with open(dat, "w") as f:
-        f.write(f"# bench/convergence {' '.join(sys.argv[1:])}\n# device: {m.device()}\n"
+        f.write(f"# bench/convergence.py {' '.join(sys.argv[1:])}\n# device: {m.device()}\n"
                 f"# case {case.name} {case.resolution} maxdepth {case.maxdepth}; references "
                 f"{args.ref_spp} spp; {args.seeds} seeds; floor RMSE(H_M) {floor:.6g}\n"
                 "# method spp rmse seconds\n")

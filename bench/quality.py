@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
-"""bench/quality: the paper's Tables 1 and 2 on our scenes (ALGORITHM.md §6), and the crop figure.
+"""bench/quality.py: the paper's Tables 1 and 2 on our scenes (ALGORITHM.md §6), and the crop
+figure.
 
-    bench/quality                        # every case of bench/cases.txt, 10 seeds (about an hour
+    bench/quality.py                     # every case of bench/cases.txt, 10 seeds (about an hour
                                          # on 2 cores once the references are cached)
-    bench/quality --cases-only cornell-gold --seeds 3
-    bench/quality --quick                # the CI regression guard (a few minutes)
+    bench/quality.py --cases-only cornell-gold --seeds 3
+    bench/quality.py --quick             # the CI regression guard (a few minutes)
 
 For each case (scene, edit, resolution, maxdepth): H_M and the reference T by path tracing at
 --ref-factor x the test's spp, and a long difference render for the edited-region mask, all cached
@@ -121,7 +122,7 @@ def crop_figure(keep, case, box, out_png):
 
 
 def write_report(path, results, meta):
-    lines = ["# Quality: the paper's Tables 1 and 2 on our scenes (bench/quality)", ""]
+    lines = ["# Quality: the paper's Tables 1 and 2 on our scenes (bench/quality.py)", ""]
     lines += [f"- date: {meta['date']}; script wall time {meta['wall']:.0f} s",
               f"- device: {meta['device']}",
               f"- {meta['spp']} spp on average per method (ours: {meta['spp'] // 2}:"
@@ -269,7 +270,7 @@ def main():
             "wall": time.time() - start, "device": m.device(), "spp": args.spp,
             "seeds": args.seeds, "ref_spp": args.ref_factor * args.spp,
             "diff_spp": args.diff_spp, "cache": args.cache, "ref_commands": refs.commands,
-            "command": "bench/quality " + " ".join(sys.argv[1:])}
+            "command": "bench/quality.py " + " ".join(sys.argv[1:])}
     write_report(args.output, results, meta)
     with open(os.path.splitext(args.output)[0] + ".json", "w") as f:
         json.dump({"meta": meta, "results": results}, f, indent=1, default=str)

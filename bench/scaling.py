@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
-"""bench/scaling: how time and peak memory grow with resolution and with spp, for path tracing
+"""bench/scaling.py: how time and peak memory grow with resolution and with spp, for path tracing
 (`mltedit render`) and the re-render (`mltedit rerender`, ours), on the Cornell-box gold edit.
 
-    bench/scaling                                  # 128^2 .. 1024^2 at 8 spp; 256^2 at 8 .. 64 spp
-    bench/scaling --resolutions 128 256 --spp 16 32 --device 1
+    bench/scaling.py                               # 128^2 .. 1024^2 at 8 spp; 256^2 at 8 .. 64 spp
+    bench/scaling.py --resolutions 128 256 --spp 16 32 --device 1
 
 Writes bench/results/scaling.md (tables, the commands) and, with gnuplot (apt install
 gnuplot-nox), bench/results/scaling.png (log-log: seconds and peak MiB against pixels and spp).
@@ -96,13 +96,13 @@ def main():
     device = m.device() if not args.device else args.device
     os.makedirs(args.out, exist_ok=True)
     md = os.path.join(args.out, "scaling.md")
-    lines = ["# Scaling (bench/scaling)", "",
+    lines = ["# Scaling (bench/scaling.py)", "",
              f"- date: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; script wall time "
              f"{time.time() - start:.0f} s",
              f"- device: {device}; host threads {os.cpu_count()}",
              f"- Cornell box, gold edit, maxdepth 5; ours at half and half, H_M at "
              f"{args.source_spp} spp (its render not in ours' seconds)",
-             f"- command: `bench/scaling {' '.join(sys.argv[1:])}`", ""]
+             f"- command: `bench/scaling.py {' '.join(sys.argv[1:])}`", ""]
     for sweep, what in (("resolution", f"resolution sweep at {args.res_spp} spp"),
                         ("spp", f"spp sweep at {args.spp_res}x{args.spp_res}")):
         lines += [f"## {what}", "",
