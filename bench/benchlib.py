@@ -1,14 +1,19 @@
-"""benchlib.py: what bench/quality.py and bench/convergence.py share: running mltedit, reading its
-figures, the case list, cached references and the statistics over seeds (ALGORITHM.md §6).
+"""benchlib.py: what the bench/ scripts share: running a program (echoed, timed, its peak
+memory), mltedit and its devices, reading its figures, the case list, cached references, the
+statistics over seeds (ALGORITHM.md §6), and the pieces of every report (options, date, text
+files, gnuplot figures).
 
-Python 3 standard library only. Every mltedit command a script runs is echoed to stderr, and
-every reference is rendered once and cached (outside the repository) under a name that encodes
-what made it, with the command kept in the report."""
+Python 3 standard library only. Every command a script runs is echoed to stderr, and every
+reference is rendered once and cached (outside the repository) under a name that encodes what
+made it, with the command kept in the report."""
 
+import argparse
+import collections
 import math
 import os
 import re
 import shlex
+import shutil
 import statistics
 import subprocess
 import sys
@@ -16,11 +21,87 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # The shared scenes ($SHARED in a case list): ../shared/scenes beside the repository, or
-# $SCENES_DIR (as for bench/gallery.sh).
+# $SCENES_DIR.
 SHARED = os.environ.get("SCENES_DIR", os.path.join(os.path.dirname(ROOT), "shared", "scenes"))
+# Where bench/quality.py and bench/convergence.py cache their references.
+CACHE = os.path.join(os.path.expanduser("~"), ".cache", "mltedit", "bench-quality")
 
 # Methods that add H_M (and so carry its noise): their RMSE cannot fall below the floor.
 USES_SOURCE = ("rjn16", "rjn16-mlt", "ours")
+
+# What one command did: its output, wall seconds, and its peak resident set in MiB.
+Run = collections.namedtuple("Run", "output seconds peak_mib")
+
+
+def run(cmd, env=None, merge_stderr=True):
+    """Runs cmd, echoed to stderr first; returns its Run. Exits with the command (and what it
+    printed) when it fails. With merge_stderr=False the output is stdout alone and the program's
+    stderr goes straight to ours. The peak memory is that process's own (wait4's ru_maxrss)."""
+    cmd = [str(c) for c in cmd]
+    print("+ " + shlex.join(cmd), file=sys.stderr, flush=True)
+    t0 = time.monotonic()
+    stderr = subprocess.STDOUT if merge_stderr else None
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=stderr, text=True, env=env)
+    with p.stdout:
+        output = p.stdout.read()
+    _, status, usage = os.wait4(p.pid, 0)
+    p.returncode = os.waitstatus_to_exitcode(status)  # so that Popen does not wait again
+    seconds = time.monotonic() - t0
+    if p.returncode != 0:
+        sys.exit(f"failed ({p.returncode}): {shlex.join(cmd)}\n{output}")
+    return Run(output, seconds, usage.ru_maxrss / 1024.0)
+
+
+def parser(doc):
+    """An option parser whose --help prints the script's docstring, with --build: the build
+    folder, $BUILD_DIR or build/ at the repository root."""
+    ap = argparse.ArgumentParser(description=doc,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.environ.get("BUILD_DIR", os.path.join(ROOT, "build")),
+                    help="build folder [$BUILD_DIR, else build/ at the repository root]")
+    return ap
+
+
+def utc_now():
+    return time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+
+
+def date_line(date, wall):
+    """A report's first line: when it was made and how long the script took."""
+    return f"- date: {date}; script wall time {wall:.0f} s"
+
+
+def table_row(*cells):
+    """A markdown table row. A cell None (the column does not apply) is written '| |', an empty
+    value '|  |', as the reports have always spelled them."""
+    return "|" + "|".join(" " if c is None else f" {c} " for c in cells) + "|"
+
+
+def table_head(*columns):
+    """A markdown table's header row and rule."""
+    return [table_row(*columns), "|" + "---|" * len(columns)]
+
+
+def write_lines(path, lines):
+    """Writes a report, one string a line, making its folder if need be."""
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def gnuplot(png, title, panels, who):
+    """Draws `png`: two log-log panels side by side under `title`, each a block of gnuplot
+    commands ending in its plot. Without gnuplot it says so and returns False."""
+    if not shutil.which("gnuplot"):
+        print(f"{who}: no plot (needs gnuplot: apt install gnuplot-nox)", file=sys.stderr)
+        return False
+    script = "\n".join([
+        "set terminal pngcairo size 1100,420 font ',10'", f"set output '{png}'",
+        f"set multiplot layout 1,2 title '{title}'", "set logscale xy", "set grid",
+        *panels, "unset multiplot", ""])
+    subprocess.run(["gnuplot"], input=script, text=True, check=True)
+    print(f"{who}: wrote {png}", file=sys.stderr)
+    return True
 
 
 class Case:
@@ -64,24 +145,22 @@ class Mltedit:
             sys.exit(f"{binary} is missing: build first (cmake --build build)")
         self.binary = binary
 
-    def run(self, args, capture=True):
-        """Runs mltedit ARGS; returns (stdout + stderr, wall seconds). Exits on failure."""
-        cmd = [self.binary] + [str(a) for a in args]
-        print("+ " + shlex.join(cmd), file=sys.stderr, flush=True)
-        t0 = time.monotonic()
-        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        wall = time.monotonic() - t0
-        if p.returncode != 0:
-            sys.exit(f"failed ({p.returncode}): {shlex.join(cmd)}\n{p.stdout}")
-        return p.stdout, wall
+    def run(self, args, env=None):
+        """Runs mltedit ARGS; returns its Run (stdout and stderr together). Exits on failure."""
+        return run([self.binary] + list(args), env=env)
+
+    def devices(self):
+        """[(index, name, is the default)] of the OpenCL devices `mltedit devices` lists."""
+        found = []
+        for line in self.run(["devices"]).output.splitlines():
+            m = re.match(r"^\[(\d+)\] (.*?)(  \(default\))?$", line)
+            if m:
+                found.append((m.group(1), m.group(2), m.group(3) is not None))
+        return found
 
     def device(self):
-        out, _ = self.run(["devices"])
-        for line in out.splitlines():
-            m = re.match(r"^\[\d+\] (.*)  \(default\)$", line)
-            if m:
-                return m.group(1)
-        return "unknown"
+        """The default device's name, or 'unknown'."""
+        return next((name for _, name, default in self.devices() if default), "unknown")
 
     def diff(self, image, reference, layer=None, region=None):
         """The figures of `mltedit diff`: rmse (reference noise removed), relmse, noise (of the
@@ -91,7 +170,7 @@ class Mltedit:
             args += ["--layer", layer]
         if region:
             args += ["--region", region]
-        out, _ = self.run(args)
+        out = self.run(args).output
         figures = {}
         for key, pattern in (
             ("rmse", r"^RMSE with the reference's noise removed (\S+)"),
@@ -116,7 +195,8 @@ def stage_times(output):
     if not line:
         return {}
     inner = line[-1][line[-1].rfind("(") + 1 :]
-    return {m.group(1).strip(): float(m.group(2)) for m in re.finditer(r"([a-z][a-z 0-9]*?) ([0-9.]+) s\b", inner)}
+    return {m.group(1).strip(): float(m.group(2))
+            for m in re.finditer(r"([a-z][a-z 0-9]*?) ([0-9.]+) s\b", inner)}
 
 
 class References:
@@ -168,6 +248,18 @@ def method_args(case, method, spp, source, seed):
     else:
         args += ["--method", method]
     return args + common
+
+
+def measure(m, case, method, spp, source, reference, seed, out, region=None, quiet=True):
+    """Renders `method` of a case at `spp` and `seed` into `out` and compares it with
+    `reference`: the figures of Mltedit.diff (inside `region` too, when given), plus the wall
+    `seconds` and the `stages` of the render."""
+    args = method_args(case, method, spp, source, seed) + ["-o", out] + (["-q"] if quiet else [])
+    rendered = m.run(args)
+    figures = m.diff(out, reference, region=region)
+    figures["seconds"] = rendered.seconds
+    figures["stages"] = stage_times(rendered.output)
+    return figures
 
 
 def mean_std(xs):

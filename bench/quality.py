@@ -20,7 +20,6 @@ rjn16 and rjn16-mlt; mean of 3 seeds, equal spp): a check of the methods' orderi
 timing. .ci/run uses --baselines pssmlt,rjn16-mlt, with ours / rjn16 bounded by 1.15 instead,
 because at 64x64 ours only matches RJN16 (bench/README.md gives the figures)."""
 
-import argparse
 import json
 import os
 import shutil
@@ -29,6 +28,7 @@ import sys
 import tempfile
 import time
 
+sys.dont_write_bytecode = True  # no __pycache__ beside the scripts
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import benchlib as bl  # noqa: E402
 
@@ -50,11 +50,8 @@ def run_case(m, refs, case, spp, seeds, methods, sweep, tmp, keep):
         runs[method] = []
         for seed in range(1, seeds + 1):
             out = os.path.join(tmp, f"{case.name}-{method.replace(' ', '-')}-{seed}.exr")
-            log, wall = m.run(bl.method_args(case, method, spp, H, seed) + ["-o", out])
-            fig = m.diff(out, R, region=D)
-            fig["seconds"] = wall
-            fig["stages"] = bl.stage_times(log)
-            runs[method].append(fig)
+            runs[method].append(bl.measure(m, case, method, spp, H, R, seed, out, region=D,
+                                           quiet=False))
             if seed == 1 and keep:
                 shutil.copy(out.replace(".exr", ".png"),
                             os.path.join(keep, f"{case.name}-{method.replace(' ', '-')}.png"))
@@ -115,15 +112,16 @@ def crop_figure(keep, case, box, out_png):
     args = ["montage"]
     for (label, _), p in zip(names, paths):
         args += ["-label", label, f"{p}[{cw}x{ch}+{x0}+{y0}]"]
-    args += ["-filter", "point", "-resize", f"{max(1, 256 // cw) * 100}%", "-tile", f"{len(names)}x1", "-geometry",
-             "+4+4", "-pointsize", "14", "-background", "white", out_png]
+    args += ["-filter", "point", "-resize", f"{max(1, 256 // cw) * 100}%", "-tile",
+             f"{len(names)}x1", "-geometry", "+4+4", "-pointsize", "14", "-background", "white",
+             out_png]
     subprocess.run(args, check=True)
     return True
 
 
 def write_report(path, results, meta):
     lines = ["# Quality: the paper's Tables 1 and 2 on our scenes (bench/quality.py)", ""]
-    lines += [f"- date: {meta['date']}; script wall time {meta['wall']:.0f} s",
+    lines += [bl.date_line(meta["date"], meta["wall"]),
               f"- device: {meta['device']}",
               f"- {meta['spp']} spp on average per method (ours: {meta['spp'] // 2}:"
               f"{meta['spp'] - meta['spp'] // 2}); {meta['seeds']} seeds; H_M and the references "
@@ -134,15 +132,23 @@ def write_report(path, results, meta):
               "- equal time: each method's RMSE extrapolated to the wall time ours took, "
               "sqrt(f² + (RMSE² − f²)·t/t_ours), f = the H_M floor for the methods that add H_M, "
               "0 otherwise", ""]
-    lines += ["## Table 1: RMSE ×10² at equal spp, and at equal time", ""]
+    lines += table1(results) + table2(results, meta["spp"])
+    lines += ["## References", "", f"Cached in `{meta['cache']}`, made by:", ""]
+    lines += [f"    {c}" for c in meta["ref_commands"]]
+    bl.write_lines(path, lines)
+
+
+def table1(results):
+    """Per case: each method's RMSE, relMSE, region RMSE, time and stages, ours' ratios."""
+    lines = ["## Table 1: RMSE ×10² at equal spp, and at equal time", ""]
     for name, res in results.items():
         rows = res["rows"]
         lines += [f"### {name} ({res['resolution']}, maxdepth {res['maxdepth']})", "",
                   f"floor: RMSE(H_M) = {100 * res['floor']:.4f} ×10⁻²; edited region: "
                   f"{res['region_pixels']:.0f} of {res['pixels']} pixels", "",
-                  "| method | RMSE ×10² | relMSE ×10³ | region RMSE ×10² | time s | stages s "
-                  "| ours / method | RMSE ×10² at ours' time | ours / method, equal time |",
-                  "|---|---|---|---|---|---|---|---|---|"]
+                  *bl.table_head("method", "RMSE ×10²", "relMSE ×10³", "region RMSE ×10²",
+                                 "time s", "stages s", "ours / method", "RMSE ×10² at ours' time",
+                                 "ours / method, equal time")]
         ours = rows.get("ours")
         for method in METHODS:
             if method not in rows:
@@ -155,18 +161,22 @@ def write_report(path, results, meta):
             if ours and r.get("equal_time", 0) > 0:
                 ratio_eq = f"{ours['equal_time'] / r['equal_time']:.2f}"
             eq = f"{100 * r['equal_time']:.4f}" if "equal_time" in r else "-"
-            lines.append(f"| {method} | {fmt(r['rmse'])} | {fmt(r['relmse'], 1000, 3)} | "
-                         f"{fmt(r['region_rmse'])} | {r['seconds'][0]:.2f} | {stages} | {ratio} | "
-                         f"{eq} | {ratio_eq} |")
+            lines.append(bl.table_row(method, fmt(r["rmse"]), fmt(r["relmse"], 1000, 3),
+                                      fmt(r["region_rmse"]), f"{r['seconds'][0]:.2f}", stages,
+                                      ratio, eq, ratio_eq))
         lines.append("")
+    return lines
+
+
+def table2(results, spp):
+    """The split sweep: ours' RMSE at each (N1, N2), for the cases that ran it."""
+    lines = []
     sweep = [n for n, r in results.items() if any(k.startswith("ours ") for k in r["rows"])]
     if sweep:
-        spp = meta["spp"]
         cols = splits(spp)
         lines += ["## Table 2: ours for (N1, N2), N1 + N2 = " + str(spp), "",
                   "RMSE ×10² over the image / inside the edited region.", "",
-                  "| case | " + " | ".join(f"({c.replace(':', ', ')})" for c in cols) + " |",
-                  "|---|" + "---|" * len(cols)]
+                  *bl.table_head("case", *(f"({c.replace(':', ', ')})" for c in cols))]
         for name in sweep:
             rows = results[name]["rows"]
             cells = []
@@ -174,12 +184,9 @@ def write_report(path, results, meta):
                 r = rows["ours"] if c == f"{spp // 2}:{spp - spp // 2}" else rows.get(f"ours {c}")
                 cells.append("-" if r is None else
                              f"{100 * r['rmse'][0]:.3f} / {100 * r['region_rmse'][0]:.3f}")
-            lines.append(f"| {name} | " + " | ".join(cells) + " |")
+            lines.append(bl.table_row(name, *cells))
         lines.append("")
-    lines += ["## References", "", f"Cached in `{meta['cache']}`, made by:", ""]
-    lines += [f"    {c}" for c in meta["ref_commands"]]
-    with open(path, "w") as f:
-        f.write("\n".join(lines) + "\n")
+    return lines
 
 
 def quick(args, m):
@@ -201,8 +208,7 @@ def quick(args, m):
             errs = []
             for seed in range(1, 4):
                 out = os.path.join(tmp, f"{method}-{seed}.exr")
-                m.run(bl.method_args(case, method, args.quick_spp, H, seed) + ["-o", out, "-q"])
-                errs.append(m.diff(out, R)["rmse"])
+                errs.append(bl.measure(m, case, method, args.quick_spp, H, R, seed, out)["rmse"])
             means[method] = sum(errs) / len(errs)
             print(f"quality --quick: {method}: RMSE x 10^2 = {100 * means[method]:.4f}")
     best = min(means[k] for k in baselines)
@@ -219,10 +225,8 @@ def quick(args, m):
     return 0 if ok else 1
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--build", default=os.path.join(bl.ROOT, "build"), help="build folder")
+def options():
+    ap = bl.parser(__doc__)
     ap.add_argument("--cases", default=os.path.join(bl.ROOT, "bench", "cases.txt"))
     ap.add_argument("--cases-only", nargs="+", help="run only these case names")
     ap.add_argument("--spp", type=int, default=256)
@@ -230,8 +234,7 @@ def main():
     ap.add_argument("--ref-factor", type=int, default=64, help="reference spp / test spp")
     ap.add_argument("--diff-spp", type=int, default=1024, help="spp of the region's D render")
     ap.add_argument("--no-sweep", action="store_true", help="skip the split sweep (Table 2)")
-    ap.add_argument("--cache", default=os.path.join(os.path.expanduser("~"), ".cache", "mltedit",
-                                                    "bench-quality"))
+    ap.add_argument("--cache", default=bl.CACHE)
     ap.add_argument("--output", default=os.path.join(bl.ROOT, "bench", "results", "quality.md"))
     ap.add_argument("--figures", default=os.path.join(bl.ROOT, "bench", "results"),
                     help="where the crop figures go")
@@ -242,11 +245,11 @@ def main():
     ap.add_argument("--quick-ratio", type=float, default=0.9)
     ap.add_argument("--quick-rjn16", type=float, default=1.15,
                     help="--quick without rjn16 in --baselines: bound on ours / rjn16")
-    args = ap.parse_args()
-    m = bl.Mltedit(os.path.join(args.build, "mltedit"))
-    if args.quick:
-        return quick(args, m)
+    return ap.parse_args()
 
+
+def tables(args, m):
+    """Every case and method of the list: the report, its figures as JSON, the crop figures."""
     start = time.time()
     refs = bl.References(m, args.cache, args.ref_factor * args.spp, args.diff_spp)
     results = {}
@@ -265,8 +268,9 @@ def main():
                                   "resolution": case.resolution, "maxdepth": case.maxdepth,
                                   "pixels": w * h, "region_pixels": region,
                                   "runs": res["runs"]}
-            crop_figure(keep, case, rfig.get("region_box"), os.path.join(args.figures, f"crop-{case.name}.png"))
-    meta = {"date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+            crop_figure(keep, case, rfig.get("region_box"),
+                        os.path.join(args.figures, f"crop-{case.name}.png"))
+    meta = {"date": bl.utc_now(),
             "wall": time.time() - start, "device": m.device(), "spp": args.spp,
             "seeds": args.seeds, "ref_spp": args.ref_factor * args.spp,
             "diff_spp": args.diff_spp, "cache": args.cache, "ref_commands": refs.commands,
@@ -276,6 +280,12 @@ def main():
         json.dump({"meta": meta, "results": results}, f, indent=1, default=str)
     print(f"quality: wrote {args.output}", file=sys.stderr)
     return 0
+
+
+def main():
+    args = options()
+    m = bl.Mltedit(os.path.join(args.build, "mltedit"))
+    return quick(args, m) if args.quick else tables(args, m)
 
 
 if __name__ == "__main__":

@@ -7,45 +7,27 @@
 
 Writes bench/results/scaling.md (tables, the commands) and, with gnuplot (apt install
 gnuplot-nox), bench/results/scaling.png (log-log: seconds and peak MiB against pixels and spp).
-Each point is the faster of two runs. Re-render times are its stages (step 1 + step 2 + blend) from its summary line, without the
-source render (H_M at --source-spp, cached in a scratch folder) and process start; peak memory is
-the whole process's (wait4's ru_maxrss), so it includes H_M's render. The chain-count sweep is in
-bench/run_throughput.sh."""
+Each point is the faster of two runs. Re-render times are its stages (step 1 + step 2 + blend)
+from its summary line, without the source render (H_M at --source-spp, cached in a scratch
+folder) and process start; peak memory is the whole process's (wait4's ru_maxrss), so it
+includes H_M's render. The chain-count sweep is in bench/run_throughput.py."""
 
-import argparse
 import os
-import shlex
-import shutil
-import subprocess
 import sys
 import tempfile
 import time
 
+sys.dont_write_bytecode = True  # no __pycache__ beside the scripts
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import benchlib as bl  # noqa: E402
 
 SCENE = os.path.join(bl.ROOT, "scenes", "cornell-box", "scene.pbrt")
 EDIT = os.path.join(bl.ROOT, "scenes", "cornell-box", "edits", "tallbox-gold.pbrt")
+SWEEPS = ("resolution", "spp")
 
 
-def run(cmd, env):
-    """Runs cmd; returns (combined output, wall seconds, peak RSS MiB of that process)."""
-    cmd = [str(c) for c in cmd]
-    print("+ " + shlex.join(cmd), file=sys.stderr, flush=True)
-    t0 = time.monotonic()
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
-    out = p.stdout.read()
-    _, status, ru = os.wait4(p.pid, 0)
-    wall = time.monotonic() - t0
-    if os.waitstatus_to_exitcode(status) != 0:
-        sys.exit(f"failed: {shlex.join(cmd)}\n{out}")
-    return out, wall, ru.ru_maxrss / 1024.0
-
-
-def main():
-    ap = argparse.ArgumentParser(description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--build", default=os.path.join(bl.ROOT, "build"))
+def options():
+    ap = bl.parser(__doc__)
     ap.add_argument("--resolutions", type=int, nargs="+", default=[128, 256, 512, 1024],
                     help="square image sides")
     ap.add_argument("--res-spp", type=int, default=8, help="spp of the resolution sweep")
@@ -55,101 +37,105 @@ def main():
     ap.add_argument("--source-spp", type=int, default=8)
     ap.add_argument("--device", default="")
     ap.add_argument("--out", default=os.path.join(bl.ROOT, "bench", "results"))
-    args = ap.parse_args()
+    return ap.parse_args()
+
+
+class Sweeps:
+    """Renders the points of both sweeps, each with kernel and source caches of its own (a scratch
+    folder), and keeps rows (sweep, method, side, spp, seconds, peak MiB)."""
+
+    def __init__(self, m, tmp, device, source_spp):
+        self.m, self.source_spp, self.rows = m, source_spp, []
+        self.env = dict(os.environ, MLTEDIT_CACHE_DIR=os.path.join(tmp, "cache"))
+        self.out = os.path.join(tmp, "x.exr")
+        self.dev = ["--device", device] if device else []
+        # A warm-up so that the first point does not pay the kernel compile.
+        m.run(["render", SCENE, "--resolution", "16x16", "--spp", "1", "-q", "-o", self.out]
+              + self.dev, env=self.env)
+
+    def best_of_2(self, args, seconds_of):
+        # PoCL specialises kernels for each new launch size on first use (about a second): the
+        # faster of two runs keeps that out of the figure.
+        runs = [self.m.run(args + ["-o", self.out] + self.dev, env=self.env) for _ in range(2)]
+        seconds = min(seconds_of(bl.stage_times(r.output), r.seconds) for r in runs)
+        return seconds, max(r.peak_mib for r in runs)
+
+    def point(self, sweep, side, spp):
+        res = f"{side}x{side}"
+        common = [SCENE, "--edit", EDIT, "--resolution", res, "--spp", spp]
+        secs, rss = self.best_of_2(["render"] + common, lambda st, wall: st.get("render", wall))
+        self.rows.append((sweep, "pt", side, spp, secs, rss))
+        secs, rss = self.best_of_2(
+            ["rerender"] + common + ["--source-spp", self.source_spp],
+            lambda st, wall: sum(v for k, v in st.items() if k in ("step 1", "step 2", "blend")))
+        self.rows.append((sweep, "ours", side, spp, secs, rss))
+        pt = self.rows[-2]
+        print(f"scaling: {sweep} {res} {spp} spp: pt {pt[4]:.2f} s {pt[5]:.0f} MiB, "
+              f"ours {secs:.2f} s {rss:.0f} MiB", file=sys.stderr)
+
+
+def table(rows, sweep, what):
+    lines = [f"## {what}", "",
+             *bl.table_head("pixels", "spp", "PT s", "PT µs / sample", "PT peak MiB", "ours s",
+                            "ours µs / sample", "ours peak MiB", "ours / PT time")]
+    pts = [r for r in rows if r[0] == sweep]
+    for pt, ours in zip(pts[0::2], pts[1::2]):
+        n = pt[2] * pt[2] * pt[3]
+        lines.append(bl.table_row(f"{pt[2]}²", pt[3], f"{pt[4]:.2f}", f"{1e6 * pt[4] / n:.3f}",
+                                  f"{pt[5]:.0f}", f"{ours[4]:.2f}", f"{1e6 * ours[4] / n:.3f}",
+                                  f"{ours[5]:.0f}", f"{ours[4] / pt[4]:.2f}" if pt[4] else "-"))
+    return lines + [""]
+
+
+def write_dat(path, rows):
+    """gnuplot data blocks: index 0, 1 the resolution sweep of pt, ours; 2, 3 the spp sweep."""
+    lines = ["# sweep method side spp seconds peak_mib"]
+    for sweep in SWEEPS:
+        for method in ("pt", "ours"):
+            lines += [f"{r[2]} {r[3]} {r[4]:.4f} {r[5]:.1f}" for r in rows
+                      if r[0] == sweep and r[1] == method]
+            lines += ["", ""]
+    bl.write_lines(path, lines)
+
+
+def plot(dat, png, args, device):
+    def curves(x, first):
+        return ", ".join(
+            f"'{dat}' index {first + i} using {x}:{col} with linespoints lw 2 {style} "
+            f"title '{method} {what}'"
+            for col, what, style in ((3, "seconds", "pt 7"), (4, "peak MiB", "dt 2 pt 6"))
+            for i, method in enumerate(("PT", "ours")))
+    return bl.gnuplot(png, f"Cornell box, gold edit: cost growth ({device})",
+                      ["set key top left", f"set xlabel 'pixels (at {args.res_spp} spp)'",
+                       "set ylabel 'seconds / peak MiB'", f"plot {curves('($1*$1)', 0)}",
+                       f"set xlabel 'spp (at {args.spp_res}x{args.spp_res})'",
+                       f"plot {curves('2', 2)}"], "scaling")
+
+
+def main():
+    args = options()
     m = bl.Mltedit(os.path.join(args.build, "mltedit"))
-    dev = ["--device", args.device] if args.device else []
-    rows = []  # (sweep, method, side, spp, seconds, peak MiB)
     start = time.time()
     with tempfile.TemporaryDirectory() as tmp:
-        env = dict(os.environ, MLTEDIT_CACHE_DIR=os.path.join(tmp, "cache"))
-        out_exr = os.path.join(tmp, "x.exr")
-        # A warm-up so that the first point does not pay the kernel compile.
-        run([m.binary, "render", SCENE, "--resolution", "16x16", "--spp", "1", "-q", "-o",
-             out_exr] + dev, env)
-
-        def best_of_2(cmd, seconds_of):
-            # PoCL specialises kernels for each new launch size on first use (about a second):
-            # the faster of two runs keeps that out of the figure.
-            runs = [run(cmd, env) for _ in range(2)]
-            secs = min(seconds_of(bl.stage_times(log), wall) for log, wall, _ in runs)
-            return secs, max(rss for _, _, rss in runs)
-
-        def point(sweep, side, spp):
-            res = f"{side}x{side}"
-            secs, rss = best_of_2([m.binary, "render", SCENE, "--edit", EDIT, "--resolution", res,
-                                   "--spp", spp, "-o", out_exr] + dev,
-                                  lambda st, wall: st.get("render", wall))
-            rows.append((sweep, "pt", side, spp, secs, rss))
-            secs, rss = best_of_2([m.binary, "rerender", SCENE, "--edit", EDIT, "--resolution",
-                                   res, "--spp", spp, "--source-spp", args.source_spp, "-o",
-                                   out_exr] + dev,
-                                  lambda st, wall: sum(v for k, v in st.items()
-                                                       if k in ("step 1", "step 2", "blend")))
-            rows.append((sweep, "ours", side, spp, secs, rss))
-            print(f"scaling: {sweep} {res} {spp} spp: pt {rows[-2][4]:.2f} s {rows[-2][5]:.0f} MiB, "
-                  f"ours {secs:.2f} s {rss:.0f} MiB", file=sys.stderr)
-
+        sweeps = Sweeps(m, tmp, args.device, args.source_spp)
         for side in args.resolutions:
-            point("resolution", side, args.res_spp)
+            sweeps.point("resolution", side, args.res_spp)
         for spp in args.spp:
-            point("spp", args.spp_res, spp)
+            sweeps.point("spp", args.spp_res, spp)
     device = m.device() if not args.device else args.device
-    os.makedirs(args.out, exist_ok=True)
-    md = os.path.join(args.out, "scaling.md")
-    lines = ["# Scaling (bench/scaling.py)", "",
-             f"- date: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; script wall time "
-             f"{time.time() - start:.0f} s",
+    lines = ["# Scaling (bench/scaling.py)", "", bl.date_line(bl.utc_now(), time.time() - start),
              f"- device: {device}; host threads {os.cpu_count()}",
              f"- Cornell box, gold edit, maxdepth 5; ours at half and half, H_M at "
              f"{args.source_spp} spp (its render not in ours' seconds)",
              f"- command: `bench/scaling.py {' '.join(sys.argv[1:])}`", ""]
-    for sweep, what in (("resolution", f"resolution sweep at {args.res_spp} spp"),
-                        ("spp", f"spp sweep at {args.spp_res}x{args.spp_res}")):
-        lines += [f"## {what}", "",
-                  "| pixels | spp | PT s | PT µs / sample | PT peak MiB | ours s | ours µs / sample "
-                  "| ours peak MiB | ours / PT time |", "|---|---|---|---|---|---|---|---|---|"]
-        pts = [r for r in rows if r[0] == sweep]
-        for pt, ours in zip(pts[0::2], pts[1::2]):
-            n = pt[2] * pt[2] * pt[3]
-            lines.append(f"| {pt[2]}² | {pt[3]} | {pt[4]:.2f} | {1e6 * pt[4] / n:.3f} | "
-                         f"{pt[5]:.0f} | {ours[4]:.2f} | {1e6 * ours[4] / n:.3f} | {ours[5]:.0f} | "
-                         f"{ours[4] / pt[4]:.2f} |")
-        lines.append("")
+    lines += table(sweeps.rows, "resolution", f"resolution sweep at {args.res_spp} spp")
+    lines += table(sweeps.rows, "spp", f"spp sweep at {args.spp_res}x{args.spp_res}")
     dat = os.path.join(args.out, "scaling.dat")
-    with open(dat, "w") as f:
-        f.write("# sweep method side spp seconds peak_mib\n")
-        for sweep in ("resolution", "spp"):
-            for method in ("pt", "ours"):
-                for r in rows:
-                    if r[0] == sweep and r[1] == method:
-                        f.write(f"{r[2]} {r[3]} {r[4]:.4f} {r[5]:.1f}\n")
-                f.write("\n\n")
-    if shutil.which("gnuplot"):
-        png = os.path.join(args.out, "scaling.png")
-        script = f"""
-set terminal pngcairo size 1100,420 font ',10'
-set output '{png}'
-set multiplot layout 1,2 title 'Cornell box, gold edit: cost growth ({device})'
-set logscale xy
-set grid
-set key top left
-set xlabel 'pixels (at {args.res_spp} spp)'
-set ylabel 'seconds / peak MiB'
-plot '{dat}' index 0 using ($1*$1):3 with linespoints lw 2 pt 7 title 'PT seconds', \\
-     '{dat}' index 1 using ($1*$1):3 with linespoints lw 2 pt 7 title 'ours seconds', \\
-     '{dat}' index 0 using ($1*$1):4 with linespoints lw 2 dt 2 pt 6 title 'PT peak MiB', \\
-     '{dat}' index 1 using ($1*$1):4 with linespoints lw 2 dt 2 pt 6 title 'ours peak MiB'
-set xlabel 'spp (at {args.spp_res}x{args.spp_res})'
-plot '{dat}' index 2 using 2:3 with linespoints lw 2 pt 7 title 'PT seconds', \\
-     '{dat}' index 3 using 2:3 with linespoints lw 2 pt 7 title 'ours seconds', \\
-     '{dat}' index 2 using 2:4 with linespoints lw 2 dt 2 pt 6 title 'PT peak MiB', \\
-     '{dat}' index 3 using 2:4 with linespoints lw 2 dt 2 pt 6 title 'ours peak MiB'
-unset multiplot
-"""
-        subprocess.run(["gnuplot"], input=script, text=True, check=True)
-        lines += [f"![scaling](scaling.png)", ""]
-    with open(md, "w") as f:
-        f.write("\n".join(lines) + "\n")
+    write_dat(dat, sweeps.rows)
+    if plot(dat, os.path.join(args.out, "scaling.png"), args, device):
+        lines += ["![scaling](scaling.png)", ""]
+    md = os.path.join(args.out, "scaling.md")
+    bl.write_lines(md, lines)
     print(f"scaling: wrote {md}", file=sys.stderr)
     return 0
 
