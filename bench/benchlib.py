@@ -23,6 +23,14 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # The shared scenes ($SHARED in a case list): ../shared/scenes beside the repository, or
 # $SCENES_DIR.
 SHARED = os.environ.get("SCENES_DIR", os.path.join(os.path.dirname(ROOT), "shared", "scenes"))
+# The bundled Cornell box, the scene of most figures, and its edits.
+CORNELL = os.path.join(ROOT, "scenes", "cornell-box", "scene.pbrt")
+
+
+def cornell_edit(name):
+    return os.path.join(ROOT, "scenes", "cornell-box", "edits", f"{name}.pbrt")
+
+
 # Where bench/quality.py and bench/convergence.py cache their references.
 CACHE = os.path.join(os.path.expanduser("~"), ".cache", "mltedit", "bench-quality")
 

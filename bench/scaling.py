@@ -21,8 +21,7 @@ sys.dont_write_bytecode = True  # no __pycache__ beside the scripts
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import benchlib as bl  # noqa: E402
 
-SCENE = os.path.join(bl.ROOT, "scenes", "cornell-box", "scene.pbrt")
-EDIT = os.path.join(bl.ROOT, "scenes", "cornell-box", "edits", "tallbox-gold.pbrt")
+SCENE, EDIT = bl.CORNELL, bl.cornell_edit("tallbox-gold")
 SWEEPS = ("resolution", "spp")
 
 
