@@ -5,7 +5,7 @@
 //   R]
 //
 // Prints one line of key=value figures with the device and thread count, for bench/README.md's
-// table (bench/run_throughput.sh runs the standard cases).
+// table (bench/run_throughput.py runs the standard cases).
 #include "host/device.h"
 #include "host/kernel_program.h"
 #include "host/path_tracer.h"
