@@ -35,19 +35,10 @@ MLT_CL_TYPE_NAME(uint32_t, "uint")
 MLT_CL_TYPE_NAME(int64_t, "long")
 MLT_CL_TYPE_NAME(uint64_t, "ulong")
 MLT_CL_TYPE_NAME(cl_float4, "float4")
-MLT_CL_TYPE_NAME(SceneInfo, "SceneInfo")
-MLT_CL_TYPE_NAME(BvhNode, "BvhNode")
-MLT_CL_TYPE_NAME(Primitive, "Primitive")
-MLT_CL_TYPE_NAME(Vertex, "Vertex")
-MLT_CL_TYPE_NAME(Sphere, "Sphere")
-MLT_CL_TYPE_NAME(Light, "Light")
-MLT_CL_TYPE_NAME(Material, "Material")
-MLT_CL_TYPE_NAME(TexImage, "TexImage")
-MLT_CL_TYPE_NAME(TexNode, "TexNode")
-MLT_CL_TYPE_NAME(PtPass, "PtPass")
-MLT_CL_TYPE_NAME(MltParams, "MltParams")
-MLT_CL_TYPE_NAME(ChainState, "ChainState")
-MLT_CL_TYPE_NAME(NlmParams, "NlmParams")
+// Every shared struct under its own name (MLT_SHARED_STRUCTS, kernels/shared/types.h).
+#define MLT_CL_STRUCT_NAME_(name, size) MLT_CL_TYPE_NAME(name, #name)
+MLT_SHARED_STRUCTS(MLT_CL_STRUCT_NAME_)
+#undef MLT_CL_STRUCT_NAME_
 
 class KernelArgs {
   public:

@@ -1,5 +1,6 @@
 // layout.h: the host's sizes of the structs shared with the kernels, in the order
-// kernels/introspect.cl reports them, and compile-time checks of those sizes (STYLE.md §1).
+// kernels/introspect.cl reports them (MLT_SHARED_STRUCTS in kernels/shared/types.h), and
+// compile-time checks of those sizes (STYLE.md §1).
 #pragma once
 
 #include "kernels/shared/types.h"
@@ -8,19 +9,9 @@
 #include <string>
 #include <vector>
 
-static_assert(sizeof(BvhNode) == 32, "BvhNode layout");
-static_assert(sizeof(Vertex) == 32, "Vertex layout");
-static_assert(sizeof(Primitive) == 32, "Primitive layout");
-static_assert(sizeof(Sphere) == 16, "Sphere layout");
-static_assert(sizeof(Material) == 128, "Material layout");
-static_assert(sizeof(TexNode) == 64, "TexNode layout");
-static_assert(sizeof(TexImage) == 16, "TexImage layout");
-static_assert(sizeof(Light) == 80, "Light layout");
-static_assert(sizeof(SceneInfo) == 128, "SceneInfo layout");
-static_assert(sizeof(PtPass) == 16, "PtPass layout");
-static_assert(sizeof(MltParams) == 64, "MltParams layout");
-static_assert(sizeof(ChainState) == 48, "ChainState layout");
-static_assert(sizeof(NlmParams) == 32, "NlmParams layout");
+#define MLT_LAYOUT_ASSERT_(name, size) static_assert(sizeof(name) == size, #name " layout");
+MLT_SHARED_STRUCTS(MLT_LAYOUT_ASSERT_)
+#undef MLT_LAYOUT_ASSERT_
 
 namespace mltedit {
 
@@ -30,13 +21,9 @@ struct StructSize {
 };
 
 inline std::vector<StructSize> host_struct_sizes() {
-    return {{"BvhNode", sizeof(BvhNode)},     {"Vertex", sizeof(Vertex)},
-            {"Primitive", sizeof(Primitive)}, {"Sphere", sizeof(Sphere)},
-            {"Material", sizeof(Material)},   {"Light", sizeof(Light)},
-            {"SceneInfo", sizeof(SceneInfo)}, {"PtPass", sizeof(PtPass)},
-            {"MltParams", sizeof(MltParams)}, {"ChainState", sizeof(ChainState)},
-            {"NlmParams", sizeof(NlmParams)}, {"TexNode", sizeof(TexNode)},
-            {"TexImage", sizeof(TexImage)}};
+#define MLT_STRUCT_SIZE_(name, size) {#name, sizeof(name)},
+    return {MLT_SHARED_STRUCTS(MLT_STRUCT_SIZE_)};
+#undef MLT_STRUCT_SIZE_
 }
 
 } // namespace mltedit

@@ -3,22 +3,15 @@
 #include "shared/texture.h"
 #include "shared/types.h"
 
+#define MLT_STRUCT_SIZE_(name, size) out[i++] = (uint)sizeof(name);
+
+// out[i]: the size of the i-th struct of MLT_SHARED_STRUCTS (types.h).
 __kernel void struct_sizes(__global uint* out) {
     if (get_global_id(0) != 0) return;
-    out[0] = (uint)sizeof(BvhNode);
-    out[1] = (uint)sizeof(Vertex);
-    out[2] = (uint)sizeof(Primitive);
-    out[3] = (uint)sizeof(Sphere);
-    out[4] = (uint)sizeof(Material);
-    out[5] = (uint)sizeof(Light);
-    out[6] = (uint)sizeof(SceneInfo);
-    out[7] = (uint)sizeof(PtPass);
-    out[8] = (uint)sizeof(MltParams);
-    out[9] = (uint)sizeof(ChainState);
-    out[10] = (uint)sizeof(NlmParams);
-    out[11] = (uint)sizeof(TexNode);
-    out[12] = (uint)sizeof(TexImage);
+    uint i = 0u;
+    MLT_SHARED_STRUCTS(MLT_STRUCT_SIZE_)
 }
+#undef MLT_STRUCT_SIZE_
 
 // Evaluates texture node `root` at n uv pairs (uv[2i], uv[2i + 1]) into out[4i .. 4i + 3), so a
 // test can compare the device's texture lookup (texture.h) with the host's.

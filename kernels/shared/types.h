@@ -1,8 +1,8 @@
 // types.h: every struct that the host uploads and the kernels read, defined once.
 //
 // Rules (STYLE.md §1): scalar fields only, explicit padding to 16-byte multiples, no bool, size_t,
-// pointers or float3. The host static-asserts the sizes (host/layout_check.cpp) and the test
-// test_kernels_build reads them back from the device.
+// pointers or float3. The host static-asserts the sizes (host/layout.h) and the test
+// test_kernels_build reads them back from the device; MLT_SHARED_STRUCTS at the end lists them.
 #ifndef MLTEDIT_TYPES_H
 #define MLTEDIT_TYPES_H
 
@@ -265,5 +265,25 @@ typedef struct {
     uint entries;      // floats per pixel of the filtered image, 1..MLT_NLM_MAX_ENTRIES
     uint pad[2];
 } NlmParams;
+
+// ------------------------------------------------------------------------ the list of them all
+// Every struct above that crosses between host and device, X(name, size in bytes), in definition
+// order. host/layout.h static-asserts the sizes; host_struct_sizes() (layout.h) and the
+// struct_sizes kernel (kernels/introspect.cl) report them in this order, so test_kernels_build
+// compares the host's layout with the device's; host/kernel_args.h spells their OpenCL names.
+#define MLT_SHARED_STRUCTS(X)                                                                      \
+    X(BvhNode, 32)                                                                                 \
+    X(Vertex, 32)                                                                                  \
+    X(Primitive, 32)                                                                               \
+    X(Sphere, 16)                                                                                  \
+    X(Material, 128)                                                                               \
+    X(TexNode, 64)                                                                                 \
+    X(TexImage, 16)                                                                                \
+    X(Light, 80)                                                                                   \
+    X(SceneInfo, 128)                                                                              \
+    X(PtPass, 16)                                                                                  \
+    X(MltParams, 64)                                                                               \
+    X(ChainState, 48)                                                                              \
+    X(NlmParams, 32)
 
 #endif // MLTEDIT_TYPES_H
