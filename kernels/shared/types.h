@@ -233,18 +233,24 @@ typedef struct {
     uint pad[2];
 } ChainState;
 
-// Per-chain counters, summed by the host: proposals and acceptances of each kind, splats that hit
-// the bound, non-finite contributions (treated as zero) and rays cast.
-#define MLT_STAT_LARGE_PROPOSED 0
-#define MLT_STAT_LARGE_ACCEPTED 1
-#define MLT_STAT_SMALL_PROPOSED 2
-#define MLT_STAT_SMALL_ACCEPTED 3
-#define MLT_STAT_FLIP_PROPOSED 4
-#define MLT_STAT_FLIP_ACCEPTED 5
-#define MLT_STAT_CLAMPED 6
-#define MLT_STAT_NONFINITE 7
-#define MLT_STAT_RAYS 8 // rays cast by the proposals (closest hit and shadow), for throughput
-#define MLT_STAT_COUNT 9
+// Per-chain counters, summed by the host: X(name) is counter MLT_STAT_<name>, numbered from 0 in
+// this order, and MLT_STAT_COUNT follows the last. Each *_PROPOSED is directly followed by its
+// *_ACCEPTED (mlt_step in kernels/pssmlt.cl and MltStats::acceptance in host/pssmlt.h rely
+// on that).
+#define MLT_STATS(X)                                                                               \
+    X(LARGE_PROPOSED) /* large steps: u (and r) drawn afresh */                                    \
+    X(LARGE_ACCEPTED) /* of which accepted */                                                      \
+    X(SMALL_PROPOSED) /* small steps that keep r */                                                \
+    X(SMALL_ACCEPTED) /* of which accepted */                                                      \
+    X(FLIP_PROPOSED)  /* small steps that also flip r (two scenes) */                              \
+    X(FLIP_ACCEPTED)  /* of which accepted */                                                      \
+    X(CLAMPED)        /* splats that hit MltParams.splat_bound */                                  \
+    X(NONFINITE)      /* non-finite contributions, treated as zero */                              \
+    X(RAYS)           /* rays cast by the proposals (closest hit and shadow), for throughput */
+
+#define MLT_STAT_ENUM_(name) MLT_STAT_##name,
+enum { MLT_STATS(MLT_STAT_ENUM_) MLT_STAT_COUNT };
+#undef MLT_STAT_ENUM_
 
 // Number of primary-sample dimensions: 2 for the raster position, then 6 per bounce
 // (lobe, direction u/v, light choice, light position u/v). ALGORITHM.md §2.
