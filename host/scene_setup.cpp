@@ -103,37 +103,17 @@ template <class T> cl::Buffer make_buffer(Device& device, const std::vector<T>& 
 DeviceScene upload_scene(Device& device, const HostScene& host) {
     DeviceScene d;
     d.info = host.info;
-    d.nodes = make_buffer(device, host.geometry.nodes, d.bytes);
-    d.prims = make_buffer(device, host.geometry.prims, d.bytes);
-    d.verts = make_buffer(device, host.geometry.vertices, d.bytes);
-    d.spheres = make_buffer(device, host.geometry.spheres, d.bytes);
-    d.lights = make_buffer(device, host.lights, d.bytes);
-    d.light_cdf = make_buffer(device, host.light_cdf, d.bytes);
-    d.materials_s = make_buffer(device, host.materials_s, d.bytes);
-    d.materials_t = make_buffer(device, host.materials_t, d.bytes);
-    d.edited = make_buffer(device, host.edited, d.bytes);
-    d.envmap = make_buffer(device, host.envmap, d.bytes);
-    d.texels = make_buffer(device, host.textures.texels, d.bytes);
-    d.tex_images = make_buffer(device, host.textures.images, d.bytes);
-    d.tex_nodes = make_buffer(device, host.textures.nodes, d.bytes);
+#define MLT_UPLOAD_(name, type, source) d.name = make_buffer<type>(device, host.source, d.bytes);
+    MLT_SCENE_BUFFERS(MLT_UPLOAD_)
+#undef MLT_UPLOAD_
     return d;
 }
 
 void set_scene_args(KernelArgs& args, const DeviceScene& scene) {
-    args.value(scene.info)
-        .buffer<BvhNode>(scene.nodes)
-        .buffer<Primitive>(scene.prims)
-        .buffer<Vertex>(scene.verts)
-        .buffer<Sphere>(scene.spheres)
-        .buffer<Light>(scene.lights)
-        .buffer<float>(scene.light_cdf)
-        .buffer<Material>(scene.materials_s)
-        .buffer<Material>(scene.materials_t)
-        .buffer<uint32_t>(scene.edited)
-        .buffer<float>(scene.envmap)
-        .buffer<float>(scene.texels)
-        .buffer<TexImage>(scene.tex_images)
-        .buffer<TexNode>(scene.tex_nodes);
+    args.value(scene.info);
+#define MLT_SET_ARG_(name, type, source) args.buffer<type>(scene.name);
+    MLT_SCENE_BUFFERS(MLT_SET_ARG_)
+#undef MLT_SET_ARG_
 }
 
 } // namespace mltedit

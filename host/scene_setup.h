@@ -9,6 +9,7 @@
 #include "host/geometry.h"
 #include "host/kernel_args.h"
 #include "host/texture_table.h"
+#include "kernels/shared/scene_buffers.h"
 #include "meshio/scene_desc.h"
 
 #include <cstdint>
@@ -47,17 +48,21 @@ void build_light_table(const SceneDesc& scene, HostScene& host);
 // Camera fields of SceneInfo from the scene's camera and the final resolution.
 void setup_camera(const CameraDesc& camera, int width, int height, SceneInfo& info);
 
+// The scene on the device: its SceneInfo and one buffer per MLT_SCENE_BUFFERS entry
+// (kernels/shared/scene_buffers.h), under the entry's kernel parameter name.
 struct DeviceScene {
     SceneInfo info{};
-    cl::Buffer nodes, prims, verts, spheres, lights, light_cdf, materials_s, materials_t, edited,
-        envmap, texels, tex_images, tex_nodes;
+#define MLT_DEVICE_BUFFER_(name, type, source) cl::Buffer name;
+    MLT_SCENE_BUFFERS(MLT_DEVICE_BUFFER_)
+#undef MLT_DEVICE_BUFFER_
     size_t bytes = 0; // device memory held by the buffers
 };
 
 DeviceScene upload_scene(Device& device, const HostScene& host);
 
-// Sets a kernel's scene arguments (MLT_SCENE_KERNEL_ARGS in kernels/shared/scene_view.h) as the
-// next ones of `args` (KernelArgs::scene); the kernel's own arguments follow.
+// Sets a kernel's scene arguments (MLT_SCENE_KERNEL_ARGS in kernels/shared/scene_view.h: the info,
+// then MLT_SCENE_BUFFERS) as the next ones of `args` (KernelArgs::scene); the kernel's own
+// arguments follow.
 void set_scene_args(KernelArgs& args, const DeviceScene& scene);
 
 } // namespace mltedit

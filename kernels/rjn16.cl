@@ -12,14 +12,8 @@ __kernel void render_rjn16(MLT_SCENE_KERNEL_ARGS, PtPass pass, __global float4* 
     uint id = get_global_id(0);
     if (id >= info.width * info.height) return;
     // Two single-scene views: S's materials, and T's materials in S's place.
-    SceneInfo one = info;
-    one.num_scenes = 1u;
-    SceneView sc_s =
-        scene_view_make(one, nodes, prims, verts, spheres, lights, light_cdf, materials_s,
-                        materials_s, edited, envmap, texels, tex_images, tex_nodes);
-    SceneView sc_t =
-        scene_view_make(one, nodes, prims, verts, spheres, lights, light_cdf, materials_t,
-                        materials_t, edited, envmap, texels, tex_images, tex_nodes);
+    SceneView sc = MLT_SCENE_VIEW();
+    SceneView sc_s = scene_view_single(sc, 0u), sc_t = scene_view_single(sc, 1u);
     float px = (float)(id % info.width), py = (float)(id / info.width);
     float3 md = (float3)(0.0f), mf = (float3)(0.0f), sdd = (float3)(0.0f), sff = (float3)(0.0f),
            sdf = (float3)(0.0f);

@@ -1,72 +1,52 @@
 // scene_view.h: the device arrays of one scene, bundled so that functions take one argument.
-// Built by each kernel from its arguments; never stored in a buffer.
+// Built by each kernel from its arguments; never stored in a buffer. The arrays are listed once,
+// in scene_buffers.h; everything here expands that list.
 #ifndef MLTEDIT_SCENE_VIEW_H
 #define MLTEDIT_SCENE_VIEW_H
 
+#include "scene_buffers.h"
 #include "texture.h"
 #include "types.h"
 
+// MLT_SCENE_ARRAYS as fields (materials_s and materials_t: the material tables of S and T; in
+// single-scene mode both point at the same table), then the textures of S and T together.
 typedef struct {
     SceneInfo info;
-    const MLT_GLOBAL BvhNode* nodes;
-    const MLT_GLOBAL Primitive* prims;
-    const MLT_GLOBAL Vertex* verts;
-    const MLT_GLOBAL Sphere* spheres;
-    const MLT_GLOBAL Light* lights;
-    const MLT_GLOBAL float* light_cdf; // light_cdf[i] = P(selected light <= i)
-    // Material tables of S (index 0) and T (index 1); in single-scene mode both point at the
-    // same table. edited[m] != 0 iff material m differs between S and T.
-    const MLT_GLOBAL Material* materials_s;
-    const MLT_GLOBAL Material* materials_t;
-    const MLT_GLOBAL uint* edited;
-    // The infinite light's environment map (envmap.h), or one unused float when it has none.
-    const MLT_GLOBAL float* envmap;
-    // Texels, images and texture nodes of S and T together (texture.h); Material.tex_* index
-    // the nodes.
+    MLT_SCENE_ARRAYS(MLT_VIEW_FIELD_)
     TextureView tex;
 } SceneView;
 
-#ifdef __OPENCL_C_VERSION__
-// Every kernel that traces paths takes the scene as these arguments, in this order; the host sets
-// them with set_scene_args (host/scene_setup.h).
-#define MLT_SCENE_KERNEL_ARGS                                                                      \
-    SceneInfo info, __global const BvhNode *nodes, __global const Primitive *prims,                \
-        __global const Vertex *verts, __global const Sphere *spheres,                              \
-        __global const Light *lights, __global const float *light_cdf,                             \
-        __global const Material *materials_s, __global const Material *materials_t,                \
-        __global const uint *edited, __global const float *envmap, __global const float *texels,   \
-        __global const TexImage *tex_images, __global const TexNode *tex_nodes
-
-MLT_FN SceneView scene_view_make(SceneInfo info, __global const BvhNode* nodes,
-                                 __global const Primitive* prims, __global const Vertex* verts,
-                                 __global const Sphere* spheres, __global const Light* lights,
-                                 __global const float* light_cdf,
-                                 __global const Material* materials_s,
-                                 __global const Material* materials_t, __global const uint* edited,
-                                 __global const float* envmap, __global const float* texels,
-                                 __global const TexImage* tex_images,
-                                 __global const TexNode* tex_nodes) {
-    SceneView sc;
-    sc.info = info;
-    sc.nodes = nodes;
-    sc.prims = prims;
-    sc.verts = verts;
-    sc.spheres = spheres;
-    sc.lights = lights;
-    sc.light_cdf = light_cdf;
-    sc.materials_s = materials_s;
-    sc.materials_t = materials_t;
-    sc.edited = edited;
-    sc.envmap = envmap;
-    sc.tex.texels = texels;
-    sc.tex.images = tex_images;
-    sc.tex.nodes = tex_nodes;
+// The single-scene view of scene r of `sc` (0: S, 1: T): r's materials in both slots and
+// num_scenes = 1, for kernels that trace each scene on its own (kernels/rjn16.cl).
+MLT_FN SceneView scene_view_single(SceneView sc, uint r) {
+    sc.info.num_scenes = 1u;
+    const MLT_GLOBAL Material* materials = r == 0u ? sc.materials_s : sc.materials_t;
+    sc.materials_s = materials;
+    sc.materials_t = materials;
     return sc;
 }
 
-#define MLT_SCENE_VIEW()                                                                           \
-    scene_view_make(info, nodes, prims, verts, spheres, lights, light_cdf, materials_s,            \
-                    materials_t, edited, envmap, texels, tex_images, tex_nodes)
+#ifdef __OPENCL_C_VERSION__
+#define MLT_SCENE_PARAM_(name, type, source) , __global const type* name
+#define MLT_SCENE_ARG_(name, type, source) , name
+#define MLT_VIEW_SET_(name, type, source) sc.name = name;
+#define MLT_VIEW_SET_TEX_(name, type, source) sc.tex.name = tex_##name;
+
+// Every kernel that traces paths takes the scene as these arguments: the SceneInfo, then
+// MLT_SCENE_BUFFERS in their order. The host sets them with set_scene_args (host/scene_setup.h),
+// which expands the same table.
+#define MLT_SCENE_KERNEL_ARGS SceneInfo info MLT_SCENE_BUFFERS(MLT_SCENE_PARAM_)
+
+MLT_FN SceneView scene_view_make(MLT_SCENE_KERNEL_ARGS) {
+    SceneView sc;
+    sc.info = info;
+    MLT_SCENE_ARRAYS(MLT_VIEW_SET_)
+    MLT_TEXTURE_ARRAYS(MLT_VIEW_SET_TEX_, )
+    return sc;
+}
+
+// The SceneView of a kernel's MLT_SCENE_KERNEL_ARGS.
+#define MLT_SCENE_VIEW() scene_view_make(info MLT_SCENE_BUFFERS(MLT_SCENE_ARG_))
 #endif
 
 #endif // MLTEDIT_SCENE_VIEW_H

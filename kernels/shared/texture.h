@@ -16,13 +16,13 @@
 #ifndef MLTEDIT_TEXTURE_H
 #define MLTEDIT_TEXTURE_H
 
+#include "scene_buffers.h"
 #include "types.h"
 #include "vecmath.h"
 
+// The texture arrays of one scene (MLT_TEXTURE_ARRAYS in scene_buffers.h): texels, images, nodes.
 typedef struct {
-    const MLT_GLOBAL float* texels; // 4 floats per texel
-    const MLT_GLOBAL TexImage* images;
-    const MLT_GLOBAL TexNode* nodes;
+    MLT_TEXTURE_ARRAYS(MLT_VIEW_FIELD_, )
 } TextureView;
 
 // Texel (x, y) of `im` under `wrap`; `black` wrapping gives 0 outside the image.
