@@ -34,9 +34,10 @@ void KernelArgs::check(size_t index, const std::string& host_type) const {
 }
 
 void KernelArgs::done() const {
-    if (next_ != count_)
-        throw OpenClError(fmt::format(
-            "kernel {}: the host sets {} arguments, the kernel declares {}", name_, next_, count_));
+    if (next_ == count_) return;
+    std::string missing = next_ < names_.size() ? fmt::format(" (from {} on)", names_[next_]) : "";
+    throw OpenClError(fmt::format("kernel {}: the host sets {} arguments, the kernel declares {}{}",
+                                  name_, next_, count_, missing));
 }
 
 void KernelArgs::fail(size_t index, const std::string& what) const {
