@@ -1,8 +1,8 @@
 // types.h: every struct that the host uploads and the kernels read, defined once.
 //
 // Rules (STYLE.md §1): scalar fields only, explicit padding to 16-byte multiples, no bool, size_t,
-// pointers or float3. The host static-asserts the sizes (host/layout_check.cpp) and the test
-// test_kernels_build reads them back from the device.
+// pointers or float3. The host static-asserts the sizes (host/layout.h) and the test
+// test_kernels_build reads them back from the device; MLT_SHARED_STRUCTS at the end lists them.
 #ifndef MLTEDIT_TYPES_H
 #define MLTEDIT_TYPES_H
 
@@ -233,18 +233,24 @@ typedef struct {
     uint pad[2];
 } ChainState;
 
-// Per-chain counters, summed by the host: proposals and acceptances of each kind, splats that hit
-// the bound, non-finite contributions (treated as zero) and rays cast.
-#define MLT_STAT_LARGE_PROPOSED 0
-#define MLT_STAT_LARGE_ACCEPTED 1
-#define MLT_STAT_SMALL_PROPOSED 2
-#define MLT_STAT_SMALL_ACCEPTED 3
-#define MLT_STAT_FLIP_PROPOSED 4
-#define MLT_STAT_FLIP_ACCEPTED 5
-#define MLT_STAT_CLAMPED 6
-#define MLT_STAT_NONFINITE 7
-#define MLT_STAT_RAYS 8 // rays cast by the proposals (closest hit and shadow), for throughput
-#define MLT_STAT_COUNT 9
+// Per-chain counters, summed by the host: X(name) is counter MLT_STAT_<name>, numbered from 0 in
+// this order, and MLT_STAT_COUNT follows the last. Each *_PROPOSED is directly followed by its
+// *_ACCEPTED (mlt_step in kernels/pssmlt.cl and MltStats::acceptance in host/pssmlt.h rely
+// on that).
+#define MLT_STATS(X)                                                                               \
+    X(LARGE_PROPOSED) /* large steps: u (and r) drawn afresh */                                    \
+    X(LARGE_ACCEPTED) /* of which accepted */                                                      \
+    X(SMALL_PROPOSED) /* small steps that keep r */                                                \
+    X(SMALL_ACCEPTED) /* of which accepted */                                                      \
+    X(FLIP_PROPOSED)  /* small steps that also flip r (two scenes) */                              \
+    X(FLIP_ACCEPTED)  /* of which accepted */                                                      \
+    X(CLAMPED)        /* splats that hit MltParams.splat_bound */                                  \
+    X(NONFINITE)      /* non-finite contributions, treated as zero */                              \
+    X(RAYS)           /* rays cast by the proposals (closest hit and shadow), for throughput */
+
+#define MLT_STAT_ENUM_(name) MLT_STAT_##name,
+enum { MLT_STATS(MLT_STAT_ENUM_) MLT_STAT_COUNT };
+#undef MLT_STAT_ENUM_
 
 // Number of primary-sample dimensions: 2 for the raster position, then 6 per bounce
 // (lobe, direction u/v, light choice, light position u/v). ALGORITHM.md §2.
@@ -265,5 +271,25 @@ typedef struct {
     uint entries;      // floats per pixel of the filtered image, 1..MLT_NLM_MAX_ENTRIES
     uint pad[2];
 } NlmParams;
+
+// ------------------------------------------------------------------------ the list of them all
+// Every struct above that crosses between host and device, X(name, size in bytes), in definition
+// order. host/layout.h static-asserts the sizes; host_struct_sizes() (layout.h) and the
+// struct_sizes kernel (kernels/introspect.cl) report them in this order, so test_kernels_build
+// compares the host's layout with the device's; host/kernel_args.h spells their OpenCL names.
+#define MLT_SHARED_STRUCTS(X)                                                                      \
+    X(BvhNode, 32)                                                                                 \
+    X(Vertex, 32)                                                                                  \
+    X(Primitive, 32)                                                                               \
+    X(Sphere, 16)                                                                                  \
+    X(Material, 128)                                                                               \
+    X(TexNode, 64)                                                                                 \
+    X(TexImage, 16)                                                                                \
+    X(Light, 80)                                                                                   \
+    X(SceneInfo, 128)                                                                              \
+    X(PtPass, 16)                                                                                  \
+    X(MltParams, 64)                                                                               \
+    X(ChainState, 48)                                                                              \
+    X(NlmParams, 32)
 
 #endif // MLTEDIT_TYPES_H
