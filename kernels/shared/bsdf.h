@@ -21,27 +21,33 @@
 // and a sampled delta lobe gives f = (1, ...) and pdf = (1, its choice probability), the
 // non-delta part adding nothing at n = 0 (dual.h). MLT_MAT_MIX never reaches these functions:
 // the path sampler resolves it first (bsdf_mix.h).
+//
+// The entry points. Every material type `name` of MLT_MATERIAL_TYPES (types.h) has, in its
+// bsdf_*.h header, the four functions the dispatchers below switch to:
+//   int  name_has_nondelta(m)        does m have a non-delta part (NEE is done iff it does)?
+//   void name_eval_nondelta(m, wo, wi, &f, &pdf)
+//                                    value and pdf of that part; f and pdf arrive zeroed
+//   int  name_delta_lobe(m, wo, lobe, lobe_eta, &weight, &prob, &cos_i)
+//                                    the delta lobe that lobe (and lobe_eta) names, as
+//                                    bsdf_delta_lobe; prob and cos_i arrive as 1 and |wo.z|
+//   int  name_sample_direction(m, wo, u_lobe, u_dir, &wi, &lobe)
+//                                    a direction and its lobe identity; lobe arrives as
+//                                    MLT_LOBE_NONE, and wo.z != 0
+// A type without one of them does not compile.
 #ifndef MLTEDIT_BSDF_H
 #define MLTEDIT_BSDF_H
 
-#include "bsdf_coated.h"
+#include "bsdf_coated_conductor.h"
+#include "bsdf_coated_diffuse.h"
 #include "bsdf_conductor.h"
 #include "bsdf_dielectric.h"
 #include "bsdf_diffuse.h"
+#include "bsdf_lobes.h"
+#include "bsdf_mix.h"
 #include "bsdf_specular.h"
 #include "bsdf_thin.h"
 #include "dual.h"
 #include "types.h"
-
-// Lobe identities.
-// MLT_LOBE_NONE:    direction not from a delta lobe (non-delta lobe, or light sampling)
-// MLT_LOBE_REFLECT: specular reflection about the shading normal: wi = (-wo.x, -wo.y, wo.z)
-// MLT_LOBE_REFRACT: specular refraction; its identity includes the material's eta
-// MLT_LOBE_PASS:    pass-through: wi = -wo (interface, thin dielectric)
-#define MLT_LOBE_NONE 0u
-#define MLT_LOBE_REFLECT 1u
-#define MLT_LOBE_REFRACT 2u
-#define MLT_LOBE_PASS 3u
 
 typedef struct {
     float3 wi; // sampled direction
@@ -51,14 +57,25 @@ typedef struct {
     DualF pdf; // marginal pdf for wi, as bsdf_eval returns it
 } BsdfSample;
 
+// One case of each dispatcher per line of MLT_MATERIAL_TYPES.
+#define MLT_BSDF_HAS_NONDELTA_(NAME, name, value)                                                  \
+    case MLT_MAT_##NAME:                                                                           \
+        return name##_has_nondelta(m);
+#define MLT_BSDF_EVAL_NONDELTA_(NAME, name, value)                                                 \
+    case MLT_MAT_##NAME:                                                                           \
+        name##_eval_nondelta(m, wo, wi, f, pdf);                                                   \
+        break;
+#define MLT_BSDF_DELTA_LOBE_(NAME, name, value)                                                    \
+    case MLT_MAT_##NAME:                                                                           \
+        return name##_delta_lobe(m, wo, lobe, lobe_eta, weight, prob, cos_i);
+#define MLT_BSDF_SAMPLE_DIRECTION_(NAME, name, value)                                              \
+    case MLT_MAT_##NAME:                                                                           \
+        return name##_sample_direction(m, wo, u_lobe, u_dir, wi, lobe);
+
 // Does the material have a non-delta part (next-event estimation is done iff it does)?
 MLT_FN int bsdf_has_nondelta(const Material* m) {
-    if (m->type == MLT_MAT_DIFFUSE) return 1;
-    if (m->type == MLT_MAT_CONDUCTOR) return !conductor_is_smooth(m);
-    if (m->type == MLT_MAT_DIELECTRIC) return !dielectric_is_smooth(m);
-    if (m->type == MLT_MAT_COATED_DIFFUSE || m->type == MLT_MAT_DIFFUSE_TRANSMISSION) return 1;
-    if (m->type == MLT_MAT_COATED_CONDUCTOR) return !coat_is_smooth(m) || !coat_base_is_smooth(m);
-    return 0; // mirror, interface, thin dielectric
+    switch (m->type) { MLT_MATERIAL_TYPES(MLT_BSDF_HAS_NONDELTA_) }
+    return 0; // not a material type
 }
 
 // Is every lobe a delta lobe?  (== !bsdf_has_nondelta for every material type)
@@ -70,22 +87,7 @@ MLT_FN int bsdf_is_pure_delta(const Material* m) {
 MLT_FN void bsdf_eval_nondelta(const Material* m, float3 wo, float3 wi, float3* f, float* pdf) {
     *f = make_float3(0.0f, 0.0f, 0.0f);
     *pdf = 0.0f;
-    if (m->type == MLT_MAT_DIFFUSE) {
-        *f = diffuse_f(m, wo, wi);
-        *pdf = diffuse_pdf(wo, wi);
-    } else if (m->type == MLT_MAT_CONDUCTOR && !conductor_is_smooth(m)) {
-        conductor_rough_eval(m, wo, wi, f, pdf);
-    } else if (m->type == MLT_MAT_DIELECTRIC && !dielectric_is_smooth(m)) {
-        float fv;
-        dielectric_rough_eval(m, wo, wi, &fv, pdf);
-        *f = make_float3(fv, fv, fv);
-    } else if (m->type == MLT_MAT_COATED_DIFFUSE) {
-        coated_diffuse_eval(m, wo, wi, f, pdf);
-    } else if (m->type == MLT_MAT_COATED_CONDUCTOR) {
-        coated_conductor_eval(m, wo, wi, f, pdf);
-    } else if (m->type == MLT_MAT_DIFFUSE_TRANSMISSION) {
-        diffuse_transmission_eval(m, wo, wi, f, pdf);
-    }
+    switch (m->type) { MLT_MATERIAL_TYPES(MLT_BSDF_EVAL_NONDELTA_) }
 }
 
 // The delta lobe of m that `lobe` (and lobe_eta) names, seen from wo: its weight (Fresnel term or
@@ -96,54 +98,7 @@ MLT_FN int bsdf_delta_lobe(const Material* m, float3 wo, uint lobe, float lobe_e
     if (wo.z == 0.0f) return 0;
     *cos_i = fabs(wo.z);
     *prob = 1.0f;
-    if (lobe == MLT_LOBE_REFLECT) {
-        if (m->type == MLT_MAT_MIRROR) {
-            *weight = mirror_weight(m);
-            return 1;
-        }
-        if (m->type == MLT_MAT_CONDUCTOR && conductor_is_smooth(m)) {
-            *weight = conductor_smooth_weight(m, wo);
-            return 1;
-        }
-        if (m->type == MLT_MAT_DIELECTRIC && dielectric_is_smooth(m)) {
-            float R = dielectric_smooth_reflectance(m, wo);
-            *weight = make_float3(R, R, R);
-            *prob = R;
-            return R > 0.0f;
-        }
-        if (m->type == MLT_MAT_THIN_DIELECTRIC) {
-            float R = thin_dielectric_reflectance(m, wo);
-            *weight = make_float3(R, R, R);
-            *prob = R;
-            return R > 0.0f;
-        }
-        if (m->type == MLT_MAT_COATED_DIFFUSE) return coated_diffuse_delta(m, wo, weight, prob);
-        if (m->type == MLT_MAT_COATED_CONDUCTOR) return coated_conductor_delta(m, wo, weight, prob);
-        return 0;
-    }
-    if (lobe == MLT_LOBE_REFRACT) {
-        if (m->type != MLT_MAT_DIELECTRIC || !dielectric_is_smooth(m) || lobe_eta != m->eta)
-            return 0;
-        float3 wt;
-        float etap;
-        if (!dielectric_smooth_refract(m, wo, &wt, &etap)) return 0; // total internal reflection
-        float T = 1.0f - dielectric_smooth_reflectance(m, wo);
-        float w = T / (etap * etap);
-        *weight = make_float3(w, w, w);
-        *prob = T;
-        *cos_i = fabs(wt.z);
-        return T > 0.0f && *cos_i > 0.0f;
-    }
-    if (lobe == MLT_LOBE_PASS && m->type == MLT_MAT_INTERFACE) {
-        *weight = make_float3(1.0f, 1.0f, 1.0f);
-        return 1;
-    }
-    if (lobe == MLT_LOBE_PASS && m->type == MLT_MAT_THIN_DIELECTRIC) {
-        float T = 1.0f - thin_dielectric_reflectance(m, wo);
-        *weight = make_float3(T, T, T);
-        *prob = T;
-        return T > 0.0f;
-    }
+    switch (m->type) { MLT_MATERIAL_TYPES(MLT_BSDF_DELTA_LOBE_) }
     return 0;
 }
 
@@ -176,55 +131,14 @@ MLT_FN int bsdf_sample_direction(const Material* m, float3 wo, float u_lobe, flo
                                  float3* wi, uint* lobe) {
     *lobe = MLT_LOBE_NONE;
     if (wo.z == 0.0f) return 0;
-    if (m->type == MLT_MAT_DIFFUSE) return diffuse_sample(wo, u_dir, wi);
-    if (m->type == MLT_MAT_CONDUCTOR) {
-        if (!conductor_is_smooth(m)) return conductor_rough_sample(m, wo, u_dir, wi);
-        *wi = specular_reflect_dir(wo);
-        *lobe = MLT_LOBE_REFLECT;
-        return 1;
-    }
-    if (m->type == MLT_MAT_DIELECTRIC) {
-        if (!dielectric_is_smooth(m)) return dielectric_rough_sample(m, wo, u_lobe, u_dir, wi);
-        if (u_lobe < dielectric_smooth_reflectance(m, wo)) {
-            *wi = specular_reflect_dir(wo);
-            *lobe = MLT_LOBE_REFLECT;
-            return 1;
-        }
-        float etap;
-        *lobe = MLT_LOBE_REFRACT;
-        return dielectric_smooth_refract(m, wo, wi, &etap);
-    }
-    if (m->type == MLT_MAT_MIRROR) {
-        *wi = specular_reflect_dir(wo);
-        *lobe = MLT_LOBE_REFLECT;
-        return 1;
-    }
-    if (m->type == MLT_MAT_INTERFACE) {
-        *wi = pass_through_dir(wo);
-        *lobe = MLT_LOBE_PASS;
-        return 1;
-    }
-    if (m->type == MLT_MAT_THIN_DIELECTRIC) {
-        int reflect = u_lobe < thin_dielectric_reflectance(m, wo);
-        *wi = reflect ? specular_reflect_dir(wo) : pass_through_dir(wo);
-        *lobe = reflect ? MLT_LOBE_REFLECT : MLT_LOBE_PASS;
-        return 1;
-    }
-    if (m->type == MLT_MAT_DIFFUSE_TRANSMISSION)
-        return diffuse_transmission_sample(m, wo, u_lobe, u_dir, wi);
-    if (m->type == MLT_MAT_COATED_DIFFUSE || m->type == MLT_MAT_COATED_CONDUCTOR) {
-        int delta = 0;
-        int ok = m->type == MLT_MAT_COATED_DIFFUSE
-                     ? coated_diffuse_sample(m, wo, u_lobe, u_dir, wi, &delta)
-                     : coated_conductor_sample(m, wo, u_lobe, u_dir, wi, &delta);
-        if (ok && delta) {
-            *wi = specular_reflect_dir(wo);
-            *lobe = MLT_LOBE_REFLECT;
-        }
-        return ok;
-    }
+    switch (m->type) { MLT_MATERIAL_TYPES(MLT_BSDF_SAMPLE_DIRECTION_) }
     return 0;
 }
+
+#undef MLT_BSDF_HAS_NONDELTA_
+#undef MLT_BSDF_EVAL_NONDELTA_
+#undef MLT_BSDF_DELTA_LOBE_
+#undef MLT_BSDF_SAMPLE_DIRECTION_
 
 // Samples a direction: u_lobe chooses the lobe (and R vs T for dielectrics), u_dir the direction.
 // Returns 0 (and leaves *out with pdf zero) when no direction results (e.g. below the surface).

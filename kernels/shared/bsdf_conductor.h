@@ -8,10 +8,11 @@
 // reflection turns the density into
 //   pdf(wi) = D_wo(wm) / (4 |wo . wm|).
 // Smooth: a delta lobe in the mirror direction with weight F(|cos theta_o|); its value is
-// F / |cos theta_i| (bsdf.h adds the delta count).
+// F / |cos theta_i| (bsdf.h adds the delta count). Entry points as bsdf.h describes them.
 #ifndef MLTEDIT_BSDF_CONDUCTOR_H
 #define MLTEDIT_BSDF_CONDUCTOR_H
 
+#include "bsdf_lobes.h"
 #include "fresnel.h"
 #include "microfacet.h"
 #include "sampling.h"
@@ -32,7 +33,7 @@ MLT_FN float3 conductor_fresnel(const Material* m, float cos_theta_i) {
 }
 
 // Value and pdf of a rough conductor lobe with distribution g and complex IOR eta + i k; both
-// zero outside its support. Also the base of the coated conductor (bsdf_coated.h).
+// zero outside its support. Also the base of the coated conductor (bsdf_coated_conductor.h).
 MLT_FN void conductor_lobe_eval(Ggx g, float3 eta, float3 k, float3 wo, float3 wi, float3* f,
                                 float* pdf) {
     *f = make_float3(0.0f, 0.0f, 0.0f);
@@ -73,6 +74,33 @@ MLT_FN int conductor_rough_sample(const Material* m, float3 wo, float2 u, float3
 // Weight of the smooth (delta) lobe for wo: the Fresnel reflectance.
 MLT_FN float3 conductor_smooth_weight(const Material* m, float3 wo) {
     return conductor_fresnel(m, fabs(wo.z));
+}
+
+MLT_FN int conductor_has_nondelta(const Material* m) {
+    return !conductor_is_smooth(m);
+}
+
+MLT_FN void conductor_eval_nondelta(const Material* m, float3 wo, float3 wi, float3* f,
+                                    float* pdf) {
+    if (!conductor_is_smooth(m)) conductor_rough_eval(m, wo, wi, f, pdf);
+}
+
+// Smooth only: the mirror direction with weight F(|cos theta_o|).
+MLT_FN int conductor_delta_lobe(const Material* m, float3 wo, uint lobe, float lobe_eta,
+                                float3* weight, float* prob, float* cos_i) {
+    (void)lobe_eta, (void)prob, (void)cos_i;
+    if (lobe != MLT_LOBE_REFLECT || !conductor_is_smooth(m)) return 0;
+    *weight = conductor_smooth_weight(m, wo);
+    return 1;
+}
+
+MLT_FN int conductor_sample_direction(const Material* m, float3 wo, float u_lobe, float2 u_dir,
+                                      float3* wi, uint* lobe) {
+    (void)u_lobe;
+    if (!conductor_is_smooth(m)) return conductor_rough_sample(m, wo, u_dir, wi);
+    *wi = specular_reflect_dir(wo);
+    *lobe = MLT_LOBE_REFLECT;
+    return 1;
 }
 
 #endif // MLTEDIT_BSDF_CONDUCTOR_H

@@ -21,9 +21,11 @@
 // the last factor of each pdf being the probability of choosing R or T at the sampled normal and
 // |wi . wm| / (...)^2 the Jacobian d wm / d wi of refraction. Microfacets that face away from wo
 // or wi are discarded. R and T lie in opposite hemispheres, so each is also the marginal pdf.
+// Entry points as bsdf.h describes them.
 #ifndef MLTEDIT_BSDF_DIELECTRIC_H
 #define MLTEDIT_BSDF_DIELECTRIC_H
 
+#include "bsdf_lobes.h"
 #include "fresnel.h"
 #include "microfacet.h"
 #include "sampling.h"
@@ -92,6 +94,55 @@ MLT_FN float dielectric_smooth_reflectance(const Material* m, float3 wo) {
 // Smooth: the refracted direction of wo about +z and etap; 0 at total internal reflection.
 MLT_FN int dielectric_smooth_refract(const Material* m, float3 wo, float3* wi, float* etap) {
     return refract_about(wo, make_float3(0.0f, 0.0f, 1.0f), m->eta, wi, etap);
+}
+
+MLT_FN int dielectric_has_nondelta(const Material* m) {
+    return !dielectric_is_smooth(m);
+}
+
+MLT_FN void dielectric_eval_nondelta(const Material* m, float3 wo, float3 wi, float3* f,
+                                     float* pdf) {
+    if (dielectric_is_smooth(m)) return;
+    float fv;
+    dielectric_rough_eval(m, wo, wi, &fv, pdf);
+    *f = make_float3(fv, fv, fv);
+}
+
+// Smooth only: reflection (weight and probability R) or the refraction whose eta is lobe_eta
+// (weight T / etap^2, probability T); none at total internal reflection.
+MLT_FN int dielectric_delta_lobe(const Material* m, float3 wo, uint lobe, float lobe_eta,
+                                 float3* weight, float* prob, float* cos_i) {
+    if (!dielectric_is_smooth(m)) return 0;
+    if (lobe == MLT_LOBE_REFLECT) {
+        float R = dielectric_smooth_reflectance(m, wo);
+        *weight = make_float3(R, R, R);
+        *prob = R;
+        return R > 0.0f;
+    }
+    if (lobe != MLT_LOBE_REFRACT || lobe_eta != m->eta) return 0;
+    float3 wt;
+    float etap;
+    if (!dielectric_smooth_refract(m, wo, &wt, &etap)) return 0; // total internal reflection
+    float T = 1.0f - dielectric_smooth_reflectance(m, wo);
+    float w = T / (etap * etap);
+    *weight = make_float3(w, w, w);
+    *prob = T;
+    *cos_i = fabs(wt.z);
+    return T > 0.0f && *cos_i > 0.0f;
+}
+
+// Smooth: u_lobe < R reflects, else refracts; rough: dielectric_rough_sample.
+MLT_FN int dielectric_sample_direction(const Material* m, float3 wo, float u_lobe, float2 u_dir,
+                                       float3* wi, uint* lobe) {
+    if (!dielectric_is_smooth(m)) return dielectric_rough_sample(m, wo, u_lobe, u_dir, wi);
+    if (u_lobe < dielectric_smooth_reflectance(m, wo)) {
+        *wi = specular_reflect_dir(wo);
+        *lobe = MLT_LOBE_REFLECT;
+        return 1;
+    }
+    float etap;
+    *lobe = MLT_LOBE_REFRACT;
+    return dielectric_smooth_refract(m, wo, wi, &etap);
 }
 
 #endif // MLTEDIT_BSDF_DIELECTRIC_H

@@ -35,4 +35,28 @@ MLT_FN uint material_resolve(const MLT_GLOBAL Material* table, uint id, float3 p
     return id;
 }
 
+// The BSDF entry points of a mix (bsdf.h dispatches every type of the table). The path sampler
+// resolves a mix into one of its materials (material_resolve) before it evaluates or samples a
+// BSDF, so these are never reached; they answer "nothing": no non-delta part, no lobe, no sample.
+MLT_FN int mix_has_nondelta(const Material* m) {
+    (void)m;
+    return 0;
+}
+
+MLT_FN void mix_eval_nondelta(const Material* m, float3 wo, float3 wi, float3* f, float* pdf) {
+    (void)m, (void)wo, (void)wi, (void)f, (void)pdf; // f and pdf stay zero
+}
+
+MLT_FN int mix_delta_lobe(const Material* m, float3 wo, uint lobe, float lobe_eta, float3* weight,
+                          float* prob, float* cos_i) {
+    (void)m, (void)wo, (void)lobe, (void)lobe_eta, (void)weight, (void)prob, (void)cos_i;
+    return 0;
+}
+
+MLT_FN int mix_sample_direction(const Material* m, float3 wo, float u_lobe, float2 u_dir,
+                                float3* wi, uint* lobe) {
+    (void)m, (void)wo, (void)u_lobe, (void)u_dir, (void)wi, (void)lobe;
+    return 0;
+}
+
 #endif // MLTEDIT_BSDF_MIX_H

@@ -51,17 +51,40 @@ typedef struct {
 } Sphere;
 
 // --------------------------------------------------------------------------------- materials
-#define MLT_MAT_DIFFUSE 0u
-#define MLT_MAT_CONDUCTOR 1u        // GGX; smooth (delta) when max(alpha) < MLT_SMOOTH_ALPHA
-#define MLT_MAT_DIELECTRIC 2u       // GGX; smooth (delta) when max(alpha) < MLT_SMOOTH_ALPHA
-#define MLT_MAT_MIRROR 3u           // pbrt-v3 "mirror": perfect specular reflection scaled by Kr
-#define MLT_MAT_INTERFACE 4u        // pass-through: the ray continues unchanged (a delta lobe)
-#define MLT_MAT_COATED_DIFFUSE 5u   // Lambertian base under a dielectric coat (bsdf_coated.h)
-#define MLT_MAT_COATED_CONDUCTOR 6u // conductor base under a dielectric coat (bsdf_coated.h)
-#define MLT_MAT_THIN_DIELECTRIC 7u  // a thin slab: delta reflection and pass-through (bsdf_thin.h)
-#define MLT_MAT_DIFFUSE_TRANSMISSION 8u // Lambertian reflection and transmission (bsdf_diffuse.h)
-#define MLT_MAT_MIX 9u // one of two materials, chosen per hit by a hash (bsdf_mix.h)
-#define MLT_MAT_COUNT 10u
+// The material types, written once. X(NAME, name, value) gives the Material.type value
+// MLT_MAT_NAME, and bsdf.h dispatches the type to the entry points name_has_nondelta,
+// name_eval_nondelta, name_delta_lobe and name_sample_direction, so that a type whose header lacks
+// one does not compile. Adding a type: a line here, its entry points in a bsdf_*.h header (included
+// by bsdf.h), a constructor in meshio/material_make.h and its pbrt name in meshio/materials.cpp.
+//   DIFFUSE               Lambertian (bsdf_diffuse.h)
+//   CONDUCTOR             GGX; smooth (delta) when max(alpha) < MLT_SMOOTH_ALPHA (bsdf_conductor.h)
+//   DIELECTRIC            GGX; smooth (delta) likewise (bsdf_dielectric.h)
+//   MIRROR                pbrt-v3 "mirror": perfect specular reflection scaled by Kr
+//                         (bsdf_specular.h)
+//   INTERFACE             pass-through: the ray continues unchanged, a delta lobe (bsdf_specular.h)
+//   COATED_DIFFUSE        Lambertian base under a dielectric coat (bsdf_coated_diffuse.h)
+//   COATED_CONDUCTOR      conductor base under a dielectric coat (bsdf_coated_conductor.h)
+//   THIN_DIELECTRIC       a thin slab: delta reflection and pass-through (bsdf_thin.h)
+//   DIFFUSE_TRANSMISSION  Lambertian reflection and transmission (bsdf_diffuse.h)
+//   MIX                   one of two materials, chosen per hit by a hash (bsdf_mix.h)
+#define MLT_MATERIAL_TYPES(X)                                                                      \
+    X(DIFFUSE, diffuse, 0)                                                                         \
+    X(CONDUCTOR, conductor, 1)                                                                     \
+    X(DIELECTRIC, dielectric, 2)                                                                   \
+    X(MIRROR, mirror, 3)                                                                           \
+    X(INTERFACE, interface, 4)                                                                     \
+    X(COATED_DIFFUSE, coated_diffuse, 5)                                                           \
+    X(COATED_CONDUCTOR, coated_conductor, 6)                                                       \
+    X(THIN_DIELECTRIC, thin_dielectric, 7)                                                         \
+    X(DIFFUSE_TRANSMISSION, diffuse_transmission, 8)                                               \
+    X(MIX, mix, 9)
+
+// MLT_MAT_NAME = value, and MLT_MAT_COUNT, the number of lines of the table.
+#define MLT_MAT_ENUM_(NAME, name, value) MLT_MAT_##NAME = value,
+#define MLT_MAT_ONE_(NAME, name, value) +1
+enum { MLT_MATERIAL_TYPES(MLT_MAT_ENUM_) MLT_MAT_COUNT = 0 MLT_MATERIAL_TYPES(MLT_MAT_ONE_) };
+#undef MLT_MAT_ENUM_
+#undef MLT_MAT_ONE_
 
 // Below this GGX alpha a surface is treated as perfectly smooth, as pbrt-v4's EffectivelySmooth().
 #define MLT_SMOOTH_ALPHA 1e-3f
