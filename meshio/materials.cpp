@@ -1,17 +1,17 @@
-// materials.cpp: Material, MakeNamedMaterial, NamedMaterial and Texture (see materials.h).
+// materials.cpp: Material, MakeNamedMaterial and NamedMaterial (see materials.h). One function per
+// pbrt material type reads its parameters (material_params.h) and builds the Material with the
+// constructors of material_make.h.
 #include "materials.h"
 
 #include "../kernels/shared/bsdf_mix.h"
-#include "../kernels/shared/fresnel.h"
-#include "color_param.h"
+#include "material_make.h"
+#include "material_params.h"
 #include "named_spectra.h"
-#include "spectrum_rgb.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <utility>
 
 namespace mltedit {
@@ -23,203 +23,17 @@ const char* kSupportedMaterials =
     "diffusetransmission, mix, interface (pbrt-v3 names: matte, plastic, substrate, metal, glass, "
     "mirror, none)";
 
-Material blank(uint type) {
-    Material m;
-    std::memset(&m, 0, sizeof m);
-    m.type = type;
-    return m;
-}
+// What a material type's reader gets: the definition being resolved.
+struct MaterialArgs {
+    const std::string& type; // as written: a pbrt-v3 alias may name its parameters differently
+    const SourceLoc& type_loc;
+    const ParamList& params;
+    const TextureTable& textures;
+    const SceneDesc& scene; // the named materials a mix refers to
+    std::vector<std::string>& warnings;
+};
 
-void store(float* dst, float3 c) {
-    dst[0] = c.x;
-    dst[1] = c.y;
-    dst[2] = c.z;
-}
-
-// Values of a texture (or any colour) must respect the range of the parameter that uses them.
-void check_color_range(const ParamList& params, const Param& p, float3 c, Range range,
-                       const std::string& what) {
-    for (float v : {c.x, c.y, c.z}) {
-        if ((range == Range::NonNegative && v < 0) || (range == Range::Positive && !(v > 0)))
-            params.fail(p,
-                        fmt::format("uses {} with value {} {} {}, which must be {}", what, c.x, c.y,
-                                    c.z, range == Range::Positive ? "positive" : "non-negative"));
-    }
-}
-
-std::string texture_names(const std::map<std::string, uint>& names) {
-    std::string out;
-    for (const auto& [name, index] : names)
-        out += (out.empty() ? "\"" : ", \"") + name + "\"";
-    return out.empty() ? "(none)" : out;
-}
-
-// A texture parameter that names no texture of its kind: the error lists the ones that exist.
-[[noreturn]] void unknown_texture(const ParamList& params, const Param& p,
-                                  const TextureTable& textures, bool is_float) {
-    const auto& mine = is_float ? textures.float_nodes : textures.spectrum_nodes;
-    const auto& other = is_float ? textures.spectrum_nodes : textures.float_nodes;
-    const char* kind = is_float ? "float" : "spectrum";
-    params.fail(
-        p, fmt::format("names the texture \"{}\", which is not a defined {} texture{}; the "
-                       "{} textures are: {}",
-                       p.strings[0], kind,
-                       other.count(p.strings[0])
-                           ? fmt::format(" (it is a {} texture)", is_float ? "spectrum" : "float")
-                           : "",
-                       kind, texture_names(mine)));
-}
-
-// A texture that varies over the surface, used by a parameter that `tex` is null for.
-[[noreturn]] void untexturable(const ParamList& params, const Param& p) {
-    params.fail(p, "names the texture \"" + p.strings[0] +
-                       "\", which varies over the surface; this parameter takes only values and "
-                       "constant textures (textured parameters: the reflectance of diffuse, "
-                       "coateddiffuse, plastic, substrate and mirror, the roughness of "
-                       "conductor, dielectric, coateddiffuse, plastic and substrate)");
-}
-
-// A colour parameter, or a "texture" parameter naming a spectrum texture. A constant texture
-// gives its value; any other sets *tex to 1 + its node (when tex is given; else an error) and
-// returns `def`. A given parameter that is not a varying texture sets *tex to 0.
-float3 color_or_texture(const ParamList& params, const std::string& name, float3 def,
-                        const TextureTable& textures, ColorUse use, Range range,
-                        uint* tex = nullptr) {
-    const Param* p = params.find(name);
-    if (!p) return def;
-    if (tex) *tex = 0;
-    if (p->type != ParamType::Texture) return color_value(params, *p, use, range);
-    params.expect_count(*p, 1);
-    auto it = textures.spectra.find(p->strings[0]);
-    if (it == textures.spectra.end()) {
-        auto node = textures.spectrum_nodes.find(p->strings[0]);
-        if (node == textures.spectrum_nodes.end()) unknown_texture(params, *p, textures, false);
-        if (!tex) untexturable(params, *p);
-        *tex = node->second + 1;
-        return def;
-    }
-    check_color_range(params, *p, it->second, range, "texture \"" + p->strings[0] + "\"");
-    return it->second;
-}
-
-// A float parameter, or a "texture" parameter naming a float texture (as color_or_texture).
-float float_or_texture(const ParamList& params, const std::string& name, float def,
-                       const TextureTable& textures, Range range, uint* tex = nullptr) {
-    const Param* p = params.find(name);
-    if (!p) return def;
-    if (tex) *tex = 0;
-    if (p->type != ParamType::Texture) return params.get_float(name, def, range);
-    params.expect_count(*p, 1);
-    auto it = textures.floats.find(p->strings[0]);
-    if (it == textures.floats.end()) {
-        auto node = textures.float_nodes.find(p->strings[0]);
-        if (node == textures.float_nodes.end()) unknown_texture(params, *p, textures, true);
-        if (!tex) untexturable(params, *p);
-        *tex = node->second + 1;
-        return def;
-    }
-    float v = it->second;
-    check_color_range(params, *p, make_float3(v, v, v), range, "texture \"" + p->strings[0] + "\"");
-    return v;
-}
-
-// Dielectric eta: a float, a named glass, sampled pairs (value near 550 nm) or a float texture.
-float dielectric_eta(const ParamList& params, const std::string& name, const TextureTable& textures,
-                     std::vector<std::string>& warnings) {
-    const Param* p = params.find(name);
-    if (!p) return 1.5f;
-    float eta = 0;
-    if (p->type == ParamType::Spectrum && !p->strings.empty()) {
-        float3 c;
-        if (!lookup_named_spectrum(p->strings[0], c))
-            color_value(params, *p, ColorUse::Unbounded, Range::Positive); // throws: unknown name
-        eta = c.y;
-    } else if (p->type == ParamType::Spectrum) {
-        eta = float(pairs_value_at(p->numbers, 550.0));
-        warnings.push_back(p->loc.str() + ": warning: parameter \"" + p->decl() + "\" of " +
-                           params.context() + " varies with wavelength; mltedit uses its value " +
-                           "at 550 nm (no dispersion)");
-    } else if (p->type == ParamType::Texture) {
-        eta = float_or_texture(params, name, 1.5f, textures, Range::Positive);
-    } else {
-        eta = params.get_float(name, 1.5f, Range::Positive);
-    }
-    if (!(eta > 0)) params.fail(*p, fmt::format("must be positive (got {})", eta));
-    return eta;
-}
-
-// GGX alpha from `prefix`roughness, `prefix`uroughness and `prefix`vroughness (pbrt-v4's
-// "interface." and "conductor." prefixes of coatedconductor), `def` when none is given. With
-// `textured`, varying textures go to its tex_alpha_x / tex_alpha_y (Material.tex_*), else they
-// are refused.
-void read_alpha(const ParamList& params, const TextureTable& textures, const std::string& prefix,
-                float def, float& alpha_x, float& alpha_y, Material* textured = nullptr) {
-    uint tr = 0, tu = 0, tv = 0;
-    uint* want = textured ? &tr : nullptr;
-    float r =
-        float_or_texture(params, prefix + "roughness", def, textures, Range::NonNegative, want);
-    tu = tv = tr; // uroughness and vroughness default to roughness, texture included
-    float u = float_or_texture(params, prefix + "uroughness", r, textures, Range::NonNegative,
-                               textured ? &tu : nullptr);
-    float v = float_or_texture(params, prefix + "vroughness", r, textures, Range::NonNegative,
-                               textured ? &tv : nullptr);
-    bool remap = params.get_bool("remaproughness", true);
-    alpha_x = remap ? std::sqrt(u) : u;
-    alpha_y = remap ? std::sqrt(v) : v;
-    if (textured) {
-        textured->tex_alpha_x = tu;
-        textured->tex_alpha_y = tv;
-        if (remap && (tu || tv)) textured->tex_flags |= MLT_MAT_TEX_REMAP_ROUGHNESS;
-    }
-}
-
-void set_roughness(Material& m, const ParamList& params, const TextureTable& textures) {
-    read_alpha(params, textures, "", 0, m.alpha_x, m.alpha_y, &m);
-}
-
-// A reflectance-like colour clamped to [0, 1] as pbrt-v4 does, with a warning when it was above.
-float3 clamp_reflectance(const ParamList& params, const std::string& name, float3 r,
-                         std::vector<std::string>& warnings) {
-    if (r.x > 1 || r.y > 1 || r.z > 1) {
-        warnings.push_back(params.find(name)->loc.str() + ": warning: \"" + name +
-                           "\" above 1 in " + params.context() + " is clamped to 1");
-        r = make_float3(std::fmin(r.x, 1.0f), std::fmin(r.y, 1.0f), std::fmin(r.z, 1.0f));
-    }
-    return r;
-}
-
-// Parameters of pbrt-v4's stochastic layer that the analytic model of bsdf_coated.h accepts but
-// does not simulate: thickness (no attenuation), maxdepth and nsamples (no random walk), and the
-// medium between the layers (albedo and g), which is reported when it is not empty.
-void accept_layer_parameters(const ParamList& params, const TextureTable& textures,
-                             std::vector<std::string>& warnings) {
-    float_or_texture(params, "thickness", 0.01f, textures, Range::NonNegative);
-    params.get_int("maxdepth", 10, Range::Positive);
-    params.get_int("nsamples", 1, Range::Positive);
-    if (const Param* g = params.find("g")) {
-        float v = float_or_texture(params, "g", 0, textures, Range::Any);
-        if (!(std::fabs(v) < 1)) params.fail(*g, fmt::format("must lie in (-1, 1) (got {})", v));
-    }
-    float3 albedo = color_or_texture(params, "albedo", make_float3(0, 0, 0), textures,
-                                     ColorUse::Reflectance, Range::NonNegative);
-    if (albedo.x > 0 || albedo.y > 0 || albedo.z > 0)
-        warnings.push_back(params.find("albedo")->loc.str() + ": warning: the scattering medium " +
-                           "between the layers of " + params.context() +
-                           " (\"albedo\", \"g\") is " +
-                           "not simulated by mltedit's analytic layer model");
-}
-
-// A coated diffuse material (bsdf_coated.h) from its resolved parameters.
-Material coated_diffuse(float3 reflectance, float3 tint, float eta, float alpha_x, float alpha_y) {
-    Material m = blank(MLT_MAT_COATED_DIFFUSE);
-    store(m.reflectance, reflectance);
-    store(m.tint, tint);
-    m.eta = eta;
-    m.alpha_x = alpha_x;
-    m.alpha_y = alpha_y;
-    m.coat_re = fr_dielectric_hemispherical(eta);
-    return m;
-}
+const float3 kGrey = {0.5f, 0.5f, 0.5f};
 
 // `m` with the texture fields of `tex` (types.h, Material.tex_*).
 Material with_textures(Material m, const Material& tex) {
@@ -230,60 +44,238 @@ Material with_textures(Material m, const Material& tex) {
     return m;
 }
 
-Material make_coated_conductor(const ParamList& params, const TextureTable& textures,
-                               std::vector<std::string>& warnings) {
-    Material m = blank(MLT_MAT_COATED_CONDUCTOR);
-    read_alpha(params, textures, "interface.", 0, m.alpha_x, m.alpha_y);
-    read_alpha(params, textures, "conductor.", 0, m.base_alpha_x, m.base_alpha_y);
-    m.eta = dielectric_eta(params, "interface.eta", textures, warnings);
-    accept_layer_parameters(params, textures, warnings);
-    const Param* refl = params.find("reflectance");
-    if (refl && (params.has("conductor.eta") || params.has("conductor.k")))
-        params.fail(*refl, "cannot be given together with \"conductor.eta\" or \"conductor.k\" "
-                           "(pbrt-v4 refuses both)");
+float3 copper_eta() {
+    float3 c;
+    lookup_named_spectrum("metal-Cu-eta", c);
+    return c;
+}
+
+float3 copper_k() {
+    float3 c;
+    lookup_named_spectrum("metal-Cu-k", c);
+    return c;
+}
+
+Material make_diffuse(const MaterialArgs& a) {
+    const char* name = a.type == "diffuse" ? "reflectance" : "Kd";
+    uint tex = 0;
+    float3 r = color_or_texture(a.params, name, kGrey, a.textures, ColorUse::Reflectance,
+                                Range::NonNegative, &tex);
+    if (r.x > 1 || r.y > 1 || r.z > 1) {
+        a.warnings.push_back(a.params.find(name)->loc.str() + ": warning: reflectance above 1 in " +
+                             a.params.context() + " is clamped to 1");
+        r = make_float3(std::fmin(r.x, 1.0f), std::fmin(r.y, 1.0f), std::fmin(r.z, 1.0f));
+    }
+    Material m = diffuse_material(r);
+    m.tex_reflectance = tex;
+    return m;
+}
+
+Material make_conductor(const MaterialArgs& a) {
+    if (const Param* p = a.params.find("reflectance"))
+        a.params.fail(*p, "is not supported (pbrt-v4's artist-friendly conductor); give "
+                          "\"eta\" and \"k\" instead");
+    float3 eta = color_or_texture(a.params, "eta", copper_eta(), a.textures, ColorUse::Unbounded,
+                                  Range::Positive);
+    float3 k = color_or_texture(a.params, "k", copper_k(), a.textures, ColorUse::Unbounded,
+                                Range::NonNegative);
+    Material tex = blank_material(0); // collects the texture fields
+    float ax, ay;
+    read_alpha(a.params, a.textures, "", 0, ax, ay, &tex);
+    return with_textures(conductor_material(ax, ay, eta, k), tex);
+}
+
+Material make_dielectric(const MaterialArgs& a) {
+    const char* name = (a.type == "glass" && !a.params.has("eta")) ? "index" : "eta";
+    float eta = dielectric_eta(a.params, name, a.textures, a.warnings);
+    Material tex = blank_material(0);
+    float ax, ay;
+    read_alpha(a.params, a.textures, "", 0, ax, ay, &tex);
+    return with_textures(dielectric_material(eta, ax, ay), tex);
+}
+
+Material make_mirror(const MaterialArgs& a) {
+    Material tex = blank_material(0);
+    float3 kr = color_or_texture(a.params, "Kr", make_float3(0.9f, 0.9f, 0.9f), a.textures,
+                                 ColorUse::Reflectance, Range::NonNegative, &tex.tex_reflectance);
+    return with_textures(mirror_material(kr), tex);
+}
+
+Material make_interface(const MaterialArgs&) {
+    return interface_material();
+}
+
+Material make_coated_diffuse(const MaterialArgs& a) {
+    Material tex = blank_material(0);
+    float3 r = clamp_reflectance(a.params, "reflectance",
+                                 color_or_texture(a.params, "reflectance", kGrey, a.textures,
+                                                  ColorUse::Reflectance, Range::NonNegative,
+                                                  &tex.tex_reflectance),
+                                 a.warnings);
+    float ax, ay;
+    read_alpha(a.params, a.textures, "", 0, ax, ay, &tex);
+    float eta = dielectric_eta(a.params, "eta", a.textures, a.warnings);
+    accept_layer_parameters(a.params, a.textures, a.warnings);
+    return with_textures(coated_diffuse_material(r, eta, ax, ay), tex);
+}
+
+// pbrt-v3: Lambertian Kd plus a GGX reflection Ks F(eta 1.5); here Kd under a coat of eta 1.5
+// whose reflection is scaled by Ks (at most 1, so that energy is conserved).
+Material make_plastic(const MaterialArgs& a) {
+    const float3 quarter = make_float3(0.25f, 0.25f, 0.25f);
+    Material tex = blank_material(0);
+    float3 kd = clamp_reflectance(a.params, "Kd",
+                                  color_or_texture(a.params, "Kd", quarter, a.textures,
+                                                   ColorUse::Reflectance, Range::NonNegative,
+                                                   &tex.tex_reflectance),
+                                  a.warnings);
+    float3 ks = clamp_reflectance(a.params, "Ks",
+                                  color_or_texture(a.params, "Ks", quarter, a.textures,
+                                                   ColorUse::Reflectance, Range::NonNegative),
+                                  a.warnings);
+    float r = float_or_texture(a.params, "roughness", 0.1f, a.textures, Range::NonNegative,
+                               &tex.tex_alpha_x);
+    const bool remap = a.params.get_bool("remaproughness", true);
+    float alpha = remap ? std::sqrt(r) : r;
+    tex.tex_alpha_y = tex.tex_alpha_x;
+    if (remap && tex.tex_alpha_x) tex.tex_flags = MLT_MAT_TEX_REMAP_ROUGHNESS;
+    return with_textures(coated_diffuse_material(kd, 1.5f, alpha, alpha, ks), tex);
+}
+
+// pbrt-v3's FresnelBlend: Kd under a specular layer reflecting Ks at normal incidence. Here: a
+// coat whose normal-incidence reflectance ((eta - 1) / (eta + 1))^2 is max(Ks),
+// eta = (1 + sqrt(R0)) / (1 - sqrt(R0)), tinted by Ks / max(Ks) (<= 1).
+Material make_substrate(const MaterialArgs& a) {
+    Material tex = blank_material(0);
+    float3 kd =
+        clamp_reflectance(a.params, "Kd",
+                          color_or_texture(a.params, "Kd", kGrey, a.textures, ColorUse::Reflectance,
+                                           Range::NonNegative, &tex.tex_reflectance),
+                          a.warnings);
+    float3 ks = clamp_reflectance(a.params, "Ks",
+                                  color_or_texture(a.params, "Ks", kGrey, a.textures,
+                                                   ColorUse::Reflectance, Range::NonNegative),
+                                  a.warnings);
+    float ax, ay;
+    read_alpha(a.params, a.textures, "", 0.1f, ax, ay, &tex);
+    float r0 = std::fmin(std::fmax(ks.x, std::fmax(ks.y, ks.z)), 0.99f);
+    float s = std::sqrt(r0);
+    float3 tint = r0 > 0 ? make_float3(std::fmin(ks.x / r0, 1.0f), std::fmin(ks.y / r0, 1.0f),
+                                       std::fmin(ks.z / r0, 1.0f))
+                         : make_float3(1, 1, 1);
+    return with_textures(coated_diffuse_material(kd, (1 + s) / (1 - s), ax, ay, tint), tex);
+}
+
+// The base's complex IOR: conductor.eta and conductor.k (copper by default), or pbrt-v4's artist
+// mode, a reflectance r at normal incidence: eta = 1 and k = 2 sqrt(r) / sqrt(1 - r), since
+// ((1 - 1)^2 + k^2) / ((1 + 1)^2 + k^2) = r.
+void read_coated_conductor_base(const MaterialArgs& a, float3& eta, float3& k) {
+    const Param* refl = a.params.find("reflectance");
+    if (refl && (a.params.has("conductor.eta") || a.params.has("conductor.k")))
+        a.params.fail(*refl, "cannot be given together with \"conductor.eta\" or \"conductor.k\" "
+                             "(pbrt-v4 refuses both)");
     if (refl) {
-        // pbrt-v4's artist mode: eta = 1 and k = 2 sqrt(r) / sqrt(1 - r), which gives
-        // reflectance r at normal incidence ((1 - 1)^2 + k^2) / ((1 + 1)^2 + k^2) = r.
-        float3 r = color_or_texture(params, "reflectance", make_float3(0, 0, 0), textures,
+        float3 r = color_or_texture(a.params, "reflectance", make_float3(0, 0, 0), a.textures,
                                     ColorUse::Reflectance, Range::NonNegative);
         auto k_of = [](float v) {
             v = std::fmin(std::fmax(v, 0.0f), 0.9999f);
             return 2 * std::sqrt(v) / std::sqrt(1 - v);
         };
-        store(m.cond_eta, make_float3(1, 1, 1));
-        store(m.cond_k, make_float3(k_of(r.x), k_of(r.y), k_of(r.z)));
-        return m;
+        eta = make_float3(1, 1, 1);
+        k = make_float3(k_of(r.x), k_of(r.y), k_of(r.z));
+        return;
     }
-    float3 cu_eta, cu_k;
-    lookup_named_spectrum("metal-Cu-eta", cu_eta);
-    lookup_named_spectrum("metal-Cu-k", cu_k);
-    store(m.cond_eta, color_or_texture(params, "conductor.eta", cu_eta, textures,
-                                       ColorUse::Unbounded, Range::Positive));
-    store(m.cond_k, color_or_texture(params, "conductor.k", cu_k, textures, ColorUse::Unbounded,
-                                     Range::NonNegative));
-    return m;
+    eta = color_or_texture(a.params, "conductor.eta", copper_eta(), a.textures, ColorUse::Unbounded,
+                           Range::Positive);
+    k = color_or_texture(a.params, "conductor.k", copper_k(), a.textures, ColorUse::Unbounded,
+                         Range::NonNegative);
+}
+
+Material make_coated_conductor(const MaterialArgs& a) {
+    float ax, ay, base_ax, base_ay;
+    read_alpha(a.params, a.textures, "interface.", 0, ax, ay);
+    read_alpha(a.params, a.textures, "conductor.", 0, base_ax, base_ay);
+    float eta = dielectric_eta(a.params, "interface.eta", a.textures, a.warnings);
+    accept_layer_parameters(a.params, a.textures, a.warnings);
+    float3 cond_eta, cond_k;
+    read_coated_conductor_base(a, cond_eta, cond_k);
+    return coated_conductor_material(eta, ax, ay, base_ax, base_ay, cond_eta, cond_k);
+}
+
+Material make_thin_dielectric(const MaterialArgs& a) {
+    return thin_dielectric_material(dielectric_eta(a.params, "eta", a.textures, a.warnings));
+}
+
+Material make_diffuse_transmission(const MaterialArgs& a) {
+    const float3 quarter = make_float3(0.25f, 0.25f, 0.25f);
+    float3 r = color_or_texture(a.params, "reflectance", quarter, a.textures, ColorUse::Reflectance,
+                                Range::NonNegative);
+    float3 t = color_or_texture(a.params, "transmittance", quarter, a.textures,
+                                ColorUse::Reflectance, Range::NonNegative);
+    float scale = a.params.get_float("scale", 1, Range::NonNegative);
+    float_or_texture(a.params, "sigma", 0, a.textures, Range::NonNegative); // pbrt-v4 ignores it
+    a.params.get_bool("remaproughness", true);                              // likewise
+    auto unit = [](float3 c) {
+        return make_float3(std::fmin(c.x, 1.0f), std::fmin(c.y, 1.0f), std::fmin(c.z, 1.0f));
+    };
+    r = unit(r * scale);
+    t = unit(t * scale);
+    if (r.x + t.x > 1 || r.y + t.y > 1 || r.z + t.z > 1)
+        a.warnings.push_back(a.type_loc.str() + ": warning: reflectance + transmittance of " +
+                             a.params.context() +
+                             " exceeds 1: the surface scatters more than it "
+                             "receives (pbrt-v4 renders it the same way)");
+    return diffuse_transmission_material(r, t);
 }
 
 // pbrt-v4 "mix": two named materials (defined before the mix) and the probability of the second.
-Material make_mix(const ParamList& params, const Param* names, const TextureTable& textures,
-                  const SceneDesc& scene) {
-    params.expect_type(*names, {ParamType::String});
+Material make_mix(const MaterialArgs& a) {
+    const Param* names = a.params.find("materials");
+    if (!names)
+        throw SceneError(a.type_loc, "mix material (" + a.params.context() +
+                                         ") needs the parameter \"string materials\" naming two "
+                                         "materials");
+    a.params.expect_type(*names, {ParamType::String});
     if (names->strings.size() != 2)
-        params.fail(*names, fmt::format("must name two materials (got {})", names->strings.size()));
-    Material m = blank(MLT_MAT_MIX);
-    uint* ids[2] = {&m.mix_a, &m.mix_b};
+        a.params.fail(*names,
+                      fmt::format("must name two materials (got {})", names->strings.size()));
+    uint ids[2];
     for (int i = 0; i < 2; ++i) {
-        auto it = scene.named_materials.find(names->strings[i]);
-        if (it == scene.named_materials.end())
-            params.fail(*names, "names the material \"" + names->strings[i] +
-                                    "\", which is not defined (define it with MakeNamedMaterial "
-                                    "before the mix)");
-        *ids[i] = uint(it->second);
+        auto it = a.scene.named_materials.find(names->strings[i]);
+        if (it == a.scene.named_materials.end())
+            a.params.fail(*names, "names the material \"" + names->strings[i] +
+                                      "\", which is not defined (define it with MakeNamedMaterial "
+                                      "before the mix)");
+        ids[i] = uint(it->second);
     }
-    float amount = float_or_texture(params, "amount", 0.5f, textures, Range::Any);
-    m.mix_amount = std::fmin(std::fmax(amount, 0.0f), 1.0f); // pbrt-v4: <= 0 first, >= 1 second
-    return m;
+    float amount = float_or_texture(a.params, "amount", 0.5f, a.textures, Range::Any);
+    // pbrt-v4: <= 0 the first, >= 1 the second.
+    return mix_material(ids[0], ids[1], std::fmin(std::fmax(amount, 0.0f), 1.0f));
 }
+
+// The pbrt type names (pbrt-v3 aliases included) and their readers.
+struct MaterialReader {
+    const char* type;
+    Material (*make)(const MaterialArgs&);
+};
+const MaterialReader kReaders[] = {
+    {"mix", make_mix},
+    {"diffuse", make_diffuse},
+    {"matte", make_diffuse},
+    {"conductor", make_conductor},
+    {"metal", make_conductor},
+    {"dielectric", make_dielectric},
+    {"glass", make_dielectric},
+    {"mirror", make_mirror},
+    {"interface", make_interface},
+    {"none", make_interface},
+    {"coateddiffuse", make_coated_diffuse},
+    {"plastic", make_plastic},
+    {"substrate", make_substrate},
+    {"coatedconductor", make_coated_conductor},
+    {"thindielectric", make_thin_dielectric},
+    {"diffusetransmission", make_diffuse_transmission},
+};
 
 // Mixes may name mixes: refuses cycles (possible when an edit redefines a material a mix uses)
 // and chains deeper than the kernels resolve (MLT_MIX_MAX_DEPTH).
@@ -328,164 +320,19 @@ void check_mixes(const SceneDesc& scene, const SourceLoc& loc) {
 
 } // namespace
 
-Material diffuse_material(float3 reflectance) {
-    Material m = blank(MLT_MAT_DIFFUSE);
-    store(m.reflectance, reflectance);
-    return m;
-}
-
 Material make_material(const std::string& type, const SourceLoc& type_loc, const ParamList& params,
                        const TextureTable& textures, const SceneDesc& scene,
                        const LoadOptions& options, std::vector<std::string>& warnings) {
-    const float3 grey = make_float3(0.5f, 0.5f, 0.5f);
-    if (type == "mix") {
-        const Param* names = params.find("materials");
-        if (!names)
-            throw SceneError(type_loc, "mix material (" + params.context() +
-                                           ") needs the parameter \"string materials\" naming two "
-                                           "materials");
-        return make_mix(params, names, textures, scene);
-    }
-    if (type == "diffuse" || type == "matte") {
-        const char* name = type == "diffuse" ? "reflectance" : "Kd";
-        uint tex = 0;
-        float3 r = color_or_texture(params, name, grey, textures, ColorUse::Reflectance,
-                                    Range::NonNegative, &tex);
-        if (r.x > 1 || r.y > 1 || r.z > 1) {
-            warnings.push_back(params.find(name)->loc.str() + ": warning: reflectance above 1 in " +
-                               params.context() + " is clamped to 1");
-            r = make_float3(std::fmin(r.x, 1.0f), std::fmin(r.y, 1.0f), std::fmin(r.z, 1.0f));
-        }
-        Material m = diffuse_material(r);
-        m.tex_reflectance = tex;
-        return m;
-    }
-    if (type == "conductor" || type == "metal") {
-        if (const Param* p = params.find("reflectance"))
-            params.fail(*p, "is not supported (pbrt-v4's artist-friendly conductor); give "
-                            "\"eta\" and \"k\" instead");
-        float3 cu_eta, cu_k;
-        lookup_named_spectrum("metal-Cu-eta", cu_eta);
-        lookup_named_spectrum("metal-Cu-k", cu_k);
-        Material m = blank(MLT_MAT_CONDUCTOR);
-        store(m.cond_eta, color_or_texture(params, "eta", cu_eta, textures, ColorUse::Unbounded,
-                                           Range::Positive));
-        store(m.cond_k, color_or_texture(params, "k", cu_k, textures, ColorUse::Unbounded,
-                                         Range::NonNegative));
-        set_roughness(m, params, textures);
-        return m;
-    }
-    if (type == "dielectric" || type == "glass") {
-        Material m = blank(MLT_MAT_DIELECTRIC);
-        const char* name = (type == "glass" && !params.has("eta")) ? "index" : "eta";
-        m.eta = dielectric_eta(params, name, textures, warnings);
-        set_roughness(m, params, textures);
-        return m;
-    }
-    if (type == "mirror") {
-        Material m = blank(MLT_MAT_MIRROR);
-        store(m.reflectance,
-              color_or_texture(params, "Kr", make_float3(0.9f, 0.9f, 0.9f), textures,
-                               ColorUse::Reflectance, Range::NonNegative, &m.tex_reflectance));
-        return m;
-    }
-    if (type == "interface" || type == "none") return blank(MLT_MAT_INTERFACE);
-    if (type == "coateddiffuse") {
-        Material tex = blank(0); // collects the texture fields
-        float3 r = clamp_reflectance(params, "reflectance",
-                                     color_or_texture(params, "reflectance", grey, textures,
-                                                      ColorUse::Reflectance, Range::NonNegative,
-                                                      &tex.tex_reflectance),
-                                     warnings);
-        float ax, ay;
-        read_alpha(params, textures, "", 0, ax, ay, &tex);
-        float eta = dielectric_eta(params, "eta", textures, warnings);
-        accept_layer_parameters(params, textures, warnings);
-        return with_textures(coated_diffuse(r, make_float3(1, 1, 1), eta, ax, ay), tex);
-    }
-    if (type == "plastic") {
-        // pbrt-v3: Lambertian Kd plus a GGX reflection Ks F(eta 1.5); here Kd under a coat of
-        // eta 1.5 whose reflection is scaled by Ks (at most 1, so that energy is conserved).
-        const float3 quarter = make_float3(0.25f, 0.25f, 0.25f);
-        Material tex = blank(0);
-        float3 kd = clamp_reflectance(params, "Kd",
-                                      color_or_texture(params, "Kd", quarter, textures,
-                                                       ColorUse::Reflectance, Range::NonNegative,
-                                                       &tex.tex_reflectance),
-                                      warnings);
-        float3 ks = clamp_reflectance(params, "Ks",
-                                      color_or_texture(params, "Ks", quarter, textures,
-                                                       ColorUse::Reflectance, Range::NonNegative),
-                                      warnings);
-        float r = float_or_texture(params, "roughness", 0.1f, textures, Range::NonNegative,
-                                   &tex.tex_alpha_x);
-        const bool remap = params.get_bool("remaproughness", true);
-        float alpha = remap ? std::sqrt(r) : r;
-        tex.tex_alpha_y = tex.tex_alpha_x;
-        if (remap && tex.tex_alpha_x) tex.tex_flags = MLT_MAT_TEX_REMAP_ROUGHNESS;
-        return with_textures(coated_diffuse(kd, ks, 1.5f, alpha, alpha), tex);
-    }
-    if (type == "substrate") {
-        // pbrt-v3's FresnelBlend: Kd under a specular layer reflecting Ks at normal incidence.
-        // Here: a coat whose normal-incidence reflectance ((eta - 1) / (eta + 1))^2 is max(Ks),
-        // eta = (1 + sqrt(R0)) / (1 - sqrt(R0)), tinted by Ks / max(Ks) (<= 1).
-        Material tex = blank(0);
-        float3 kd =
-            clamp_reflectance(params, "Kd",
-                              color_or_texture(params, "Kd", grey, textures, ColorUse::Reflectance,
-                                               Range::NonNegative, &tex.tex_reflectance),
-                              warnings);
-        float3 ks = clamp_reflectance(params, "Ks",
-                                      color_or_texture(params, "Ks", grey, textures,
-                                                       ColorUse::Reflectance, Range::NonNegative),
-                                      warnings);
-        float ax, ay;
-        read_alpha(params, textures, "", 0.1f, ax, ay, &tex);
-        float r0 = std::fmin(std::fmax(ks.x, std::fmax(ks.y, ks.z)), 0.99f);
-        float s = std::sqrt(r0);
-        float3 tint = r0 > 0 ? make_float3(std::fmin(ks.x / r0, 1.0f), std::fmin(ks.y / r0, 1.0f),
-                                           std::fmin(ks.z / r0, 1.0f))
-                             : make_float3(1, 1, 1);
-        return with_textures(coated_diffuse(kd, tint, (1 + s) / (1 - s), ax, ay), tex);
-    }
-    if (type == "coatedconductor") return make_coated_conductor(params, textures, warnings);
-    if (type == "thindielectric") {
-        Material m = blank(MLT_MAT_THIN_DIELECTRIC);
-        m.eta = dielectric_eta(params, "eta", textures, warnings);
-        return m;
-    }
-    if (type == "diffusetransmission") {
-        const float3 quarter = make_float3(0.25f, 0.25f, 0.25f);
-        float3 r = color_or_texture(params, "reflectance", quarter, textures, ColorUse::Reflectance,
-                                    Range::NonNegative);
-        float3 t = color_or_texture(params, "transmittance", quarter, textures,
-                                    ColorUse::Reflectance, Range::NonNegative);
-        float scale = params.get_float("scale", 1, Range::NonNegative);
-        float_or_texture(params, "sigma", 0, textures, Range::NonNegative); // pbrt-v4 ignores it
-        params.get_bool("remaproughness", true);                            // likewise
-        auto unit = [](float3 c) {
-            return make_float3(std::fmin(c.x, 1.0f), std::fmin(c.y, 1.0f), std::fmin(c.z, 1.0f));
-        };
-        r = unit(r * scale);
-        t = unit(t * scale);
-        if (r.x + t.x > 1 || r.y + t.y > 1 || r.z + t.z > 1)
-            warnings.push_back(type_loc.str() + ": warning: reflectance + transmittance of " +
-                               params.context() +
-                               " exceeds 1: the surface scatters more than it "
-                               "receives (pbrt-v4 renders it the same way)");
-        Material m = blank(MLT_MAT_DIFFUSE_TRANSMISSION);
-        store(m.reflectance, r);
-        store(m.tint, t);
-        return m;
-    }
-
+    for (const MaterialReader& reader : kReaders)
+        if (type == reader.type)
+            return reader.make(MaterialArgs{type, type_loc, params, textures, scene, warnings});
     std::string message = "material type \"" + type + "\" (" + params.context() +
                           ") is not supported; supported: " + kSupportedMaterials;
     if (!options.lenient) throw SceneError(type_loc, message);
     params.mark_all_used();
     warnings.push_back(type_loc.str() + ": warning: " + message +
                        "; substituted a grey diffuse (reflectance 0.5)");
-    return diffuse_material(grey);
+    return diffuse_material(kGrey);
 }
 
 void SceneParser::material_directive(const Token& word, Lexer& lexer, bool named) {

@@ -39,10 +39,12 @@
 // coateddiffuse, plastic and substrate (Kd) and mirror (Kr), and by roughness / uroughness /
 // vroughness of conductor, dielectric, coateddiffuse and substrate (plastic: roughness); they
 // become Material.tex_* and are evaluated per hit (kernels/shared/texture.h). Elsewhere they are
-// refused with the parameter's location. The Material struct is zeroed
-// first, so pad lanes and unused fields are 0 and equal definitions compare equal bytewise.
+// refused with the parameter's location. The Materials come from the constructors of
+// material_make.h, so pad lanes and unused fields are 0 and equal definitions compare equal
+// bytewise.
 #pragma once
 
+#include "material_make.h"
 #include "parser.h"
 
 #include <string>
@@ -56,8 +58,5 @@ namespace mltedit {
 Material make_material(const std::string& type, const SourceLoc& type_loc, const ParamList& params,
                        const TextureTable& textures, const SceneDesc& scene,
                        const LoadOptions& options, std::vector<std::string>& warnings);
-
-// A zeroed Material of a diffuse type with the given reflectance.
-Material diffuse_material(float3 reflectance);
 
 } // namespace mltedit

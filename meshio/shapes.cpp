@@ -26,6 +26,7 @@
 // transform, which differs from a triangle mesh's rule under a reflection; the tessellation
 // reproduces pbrt-v4's orientation. Bilinear patches become two triangles each, (p00, p10, p11)
 // and (p00, p11, p01), oriented as pbrt-v4's patch normal cross(dp/du, dp/dv).
+#include "material_make.h"
 #include "mesh_loader.h"
 #include "parser.h"
 
@@ -33,7 +34,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 
 namespace mltedit {
@@ -99,12 +99,8 @@ int SceneParser::current_material() {
     if (state_.material >= 0) return state_.material;
     if (default_material_ < 0) {
         // pbrt's default before any Material directive: diffuse, reflectance 0.5.
-        Material m;
-        std::memset(&m, 0, sizeof m);
-        m.type = MLT_MAT_DIFFUSE;
-        m.reflectance[0] = m.reflectance[1] = m.reflectance[2] = 0.5f;
         default_material_ = int(scene_.materials.size());
-        scene_.materials.push_back(m);
+        scene_.materials.push_back(diffuse_material(make_float3(0.5f, 0.5f, 0.5f)));
         scene_.material_names.push_back("");
         scene_.material_locs.push_back(SourceLoc{});
     }

@@ -15,24 +15,11 @@
 using namespace mltedit;
 using namespace mltedit::test;
 
-namespace {
-
-Material mix_of(uint a, uint b, float amount) {
-    Material m = {};
-    m.type = MLT_MAT_MIX;
-    m.mix_a = a;
-    m.mix_b = b;
-    m.mix_amount = amount;
-    return m;
-}
-
-} // namespace
-
 TEST_CASE("mix: the second material with probability amount, nested mixes multiply") {
     // Table: 0 diffuse, 1 mirror, 2 mix(0, 1, 0.3), 3 mix(2, 1, 0.6).
     std::vector<Material> table = {diffuse_material(make_float3(0.5f, 0.5f, 0.5f)),
-                                   mirror_material(make_float3(1, 1, 1)), mix_of(0, 1, 0.3f),
-                                   mix_of(2, 1, 0.6f)};
+                                   mirror_material(make_float3(1, 1, 1)), mix_material(0, 1, 0.3f),
+                                   mix_material(2, 1, 0.6f)};
     const long n = 200000;
     std::mt19937 rng(99);
     long second = 0, nested_diffuse = 0;
@@ -71,7 +58,7 @@ TEST_CASE("mix: a different amount in T changes the choice only where the hash f
     // S and T hash the same numbers: with amounts 0.3 (S) and 0.5 (T), every hit that chooses the
     // second material in S chooses it in T too.
     std::vector<Material> s = {diffuse_material(make_float3(0.5f, 0.5f, 0.5f)),
-                               mirror_material(make_float3(1, 1, 1)), mix_of(0, 1, 0.3f)};
+                               mirror_material(make_float3(1, 1, 1)), mix_material(0, 1, 0.3f)};
     std::vector<Material> t = s;
     t[2].mix_amount = 0.5f;
     std::mt19937 rng(5);

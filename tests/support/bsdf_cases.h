@@ -1,11 +1,13 @@
 // bsdf_cases.h: materials, directions and uniform numbers for the BSDF tests.
 //
-// Materials are built field by field from a zeroed struct, as the scene loader leaves them (the
-// padding lanes stay zero). Uniform numbers come from std::mt19937 with a fixed seed per test, in
-// [0, 1) with 24 random bits (the float grid of the kernels' samplers).
+// Materials come from the scene loader's constructors (meshio/material_make.h), so the tests see
+// exactly what a scene file gives (the padding lanes stay zero, coat_re is derived). Uniform
+// numbers come from std::mt19937 with a fixed seed per test, in [0, 1) with 24 random bits (the
+// float grid of the kernels' samplers).
 #pragma once
 
 #include "kernels/shared/bsdf.h"
+#include "meshio/material_make.h"
 
 #include <cmath>
 #include <random>
@@ -29,28 +31,18 @@ inline float3 spherical_direction(float cos_theta, float phi) {
     return make_float3(s * std::cos(phi), s * std::sin(phi), cos_theta);
 }
 
-inline void set3(float* dst, float3 v) {
-    dst[0] = v.x;
-    dst[1] = v.y;
-    dst[2] = v.z;
-}
-
-inline Material diffuse_material(float3 reflectance) {
-    Material m = {};
-    m.type = MLT_MAT_DIFFUSE;
-    set3(m.reflectance, reflectance);
-    return m;
-}
-
-inline Material conductor_material(float alpha_x, float alpha_y, float3 eta, float3 k) {
-    Material m = {};
-    m.type = MLT_MAT_CONDUCTOR;
-    m.alpha_x = alpha_x;
-    m.alpha_y = alpha_y;
-    set3(m.cond_eta, eta);
-    set3(m.cond_k, k);
-    return m;
-}
+// The materials, built by the scene loader's constructors (meshio/material_make.h), and a few
+// cases made of them.
+using mltedit::coated_conductor_material;
+using mltedit::coated_diffuse_material;
+using mltedit::conductor_material;
+using mltedit::dielectric_material;
+using mltedit::diffuse_material;
+using mltedit::diffuse_transmission_material;
+using mltedit::interface_material;
+using mltedit::mirror_material;
+using mltedit::mix_material;
+using mltedit::thin_dielectric_material;
 
 // Copper-like complex IOR (pbrt's metal-Cu-eta/k at about 650, 550, 450 nm).
 inline Material copper_material(float alpha_x, float alpha_y) {
@@ -65,58 +57,6 @@ inline Material white_conductor_material(float alpha_x, float alpha_y) {
                               make_float3(1.0f, 1.0f, 1.0f));
 }
 
-inline Material dielectric_material(float eta, float alpha_x, float alpha_y) {
-    Material m = {};
-    m.type = MLT_MAT_DIELECTRIC;
-    m.eta = eta;
-    m.alpha_x = alpha_x;
-    m.alpha_y = alpha_y;
-    return m;
-}
-
-inline Material mirror_material(float3 kr) {
-    Material m = {};
-    m.type = MLT_MAT_MIRROR;
-    set3(m.reflectance, kr);
-    return m;
-}
-
-inline Material interface_material() {
-    Material m = {};
-    m.type = MLT_MAT_INTERFACE;
-    return m;
-}
-
-// A coated diffuse material (bsdf_coated.h) as the loader builds it: coat_re from eta.
-inline Material coated_diffuse_material(float3 reflectance, float eta, float alpha_x, float alpha_y,
-                                        float3 tint = make_float3(1.0f, 1.0f, 1.0f)) {
-    Material m = {};
-    m.type = MLT_MAT_COATED_DIFFUSE;
-    set3(m.reflectance, reflectance);
-    set3(m.tint, tint);
-    m.eta = eta;
-    m.alpha_x = alpha_x;
-    m.alpha_y = alpha_y;
-    m.coat_re = fr_dielectric_hemispherical(eta);
-    return m;
-}
-
-// A coated conductor: coat (eta, alpha) over a conductor (base alpha, complex IOR).
-inline Material coated_conductor_material(float eta, float coat_alpha_x, float coat_alpha_y,
-                                          float base_alpha_x, float base_alpha_y, float3 cond_eta,
-                                          float3 cond_k) {
-    Material m = {};
-    m.type = MLT_MAT_COATED_CONDUCTOR;
-    m.eta = eta;
-    m.alpha_x = coat_alpha_x;
-    m.alpha_y = coat_alpha_y;
-    m.base_alpha_x = base_alpha_x;
-    m.base_alpha_y = base_alpha_y;
-    set3(m.cond_eta, cond_eta);
-    set3(m.cond_k, cond_k);
-    return m;
-}
-
 // Copper under a coat of eta 1.5.
 inline Material coated_copper_material(float coat_alpha, float base_alpha) {
     return coated_conductor_material(1.5f, coat_alpha, coat_alpha, base_alpha, base_alpha,
@@ -128,21 +68,6 @@ inline Material coated_copper_material(float coat_alpha, float base_alpha) {
 inline Material coated_white_conductor_material(float coat_alpha, float base_alpha) {
     return coated_conductor_material(1.5f, coat_alpha, coat_alpha, base_alpha, base_alpha,
                                      make_float3(0.0f, 0.0f, 0.0f), make_float3(1.0f, 1.0f, 1.0f));
-}
-
-inline Material thin_dielectric_material(float eta) {
-    Material m = {};
-    m.type = MLT_MAT_THIN_DIELECTRIC;
-    m.eta = eta;
-    return m;
-}
-
-inline Material diffuse_transmission_material(float3 reflectance, float3 transmittance) {
-    Material m = {};
-    m.type = MLT_MAT_DIFFUSE_TRANSMISSION;
-    set3(m.reflectance, reflectance);
-    set3(m.tint, transmittance);
-    return m;
 }
 
 // Silver: pbrt's metal-Ag-eta and metal-Ag-k as the scene loader reduces them to RGB.
