@@ -1,5 +1,7 @@
 #include "host/image_stats.h"
 
+#include "host/image.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -57,8 +59,9 @@ ImageDiff diff_images(const Image& a, const Image& b, const std::string& name_a,
     return d;
 }
 
+// In double, as the statistics are kept.
 static double luminance_at(const std::vector<float>& rgb, size_t i) {
-    return 0.2126 * rgb[i * 3] + 0.7152 * rgb[i * 3 + 1] + 0.0722 * rgb[i * 3 + 2];
+    return luminance<double>(rgb[i * 3], rgb[i * 3 + 1], rgb[i * 3 + 2]);
 }
 
 std::vector<uint8_t> edited_region(const Image& difference, const Image& reference,
@@ -77,8 +80,8 @@ std::vector<uint8_t> edited_region(const Image& difference, const Image& referen
     mean_y /= std::max<size_t>(n, 1);
     std::vector<uint8_t> mask(n, 0);
     for (size_t i = 0; i < n; ++i) {
-        double abs_d = 0.2126 * std::fabs(d[i * 3]) + 0.7152 * std::fabs(d[i * 3 + 1]) +
-                       0.0722 * std::fabs(d[i * 3 + 2]);
+        double abs_d = luminance<double>(std::fabs(d[i * 3]), std::fabs(d[i * 3 + 1]),
+                                         std::fabs(d[i * 3 + 2]));
         mask[i] = abs_d > threshold * luminance_at(r, i) + 1e-3 * mean_y;
     }
     return mask;

@@ -6,6 +6,7 @@
 // D = F - H directly with the two-scene chain (ALGORITHM.md §4, step 1; needs --edit): signed
 // values in the EXR, a diverging blue-white-red PNG.
 #include "host/cli/common_options.h"
+#include "host/image.h"
 #include "host/kernel_program.h"
 #include "host/path_tracer.h"
 #include "host/pssmlt.h"
@@ -26,7 +27,7 @@ namespace {
 float diverging_scale(const std::vector<float>& rgb) {
     std::vector<float> y;
     for (size_t i = 0; i + 2 < rgb.size(); i += 3)
-        y.push_back(std::fabs(0.2126f * rgb[i] + 0.7152f * rgb[i + 1] + 0.0722f * rgb[i + 2]));
+        y.push_back(std::fabs(pixel_luminance(rgb, i / 3)));
     if (y.empty()) return 1.0f;
     size_t k = std::min(y.size() - 1, (size_t)(0.99 * (double)y.size()));
     std::nth_element(y.begin(), y.begin() + k, y.end());
