@@ -8,6 +8,7 @@
 //
 // Prints one line of key=value figures with the device and thread count.
 #include "host/blend.h"
+#include "host/estimators.h"
 #include "host/device.h"
 #include "host/kernel_program.h"
 #include "host/nlmeans.h"

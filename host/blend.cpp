@@ -1,4 +1,4 @@
-// blend.cpp: Σ of the estimates, their BLUE weights and the blended image (ALGORITHM.md §5).
+// blend.cpp: the BLUE weights of the estimates and the blended image (ALGORITHM.md §5).
 //
 // The weights. For unbiased estimates X_a of the same pixel and weights with Σ_a w_a = 1, the
 // blend wᵀX is unbiased with variance wᵀΣw. Minimising wᵀΣw subject to eᵀw = 1 (Lagrange:
@@ -8,6 +8,8 @@
 // fails (Σ' not positive definite) or Σ holds a non-finite value, the pixel falls back to
 // inverse-variance weights w_a ∝ 1/Σ_aa, the BLUE of uncorrelated estimates.
 #include "host/blend.h"
+
+#include "host/estimators.h"
 
 #include <fmt/format.h>
 
@@ -98,11 +100,6 @@ void check_rgb(const std::vector<float>& v, size_t pixels, const char* what) {
             fmt::format("blend: {} has {} floats, expected {} (rgb)", what, v.size(), 3 * pixels));
 }
 
-// Σ_c v[3i + c], or 0 for an empty image.
-double channel_sum(const std::vector<float>& v, size_t i) {
-    return v.empty() ? 0.0 : (double)v[3 * i] + v[3 * i + 1] + v[3 * i + 2];
-}
-
 // The full symmetric matrix of the packed upper triangle at `p` (n = 2 or 3).
 void unpack_sigma(const float* p, int n, double s[3][3]) {
     for (int i = 0; i < 3; ++i)
@@ -138,10 +135,7 @@ BlendResult blend_n(const std::vector<const std::vector<float>*>& est,
         unpack_sigma(&sigma[i * entries], n, s);
         BlendWeights b = (has_step2.empty() || has_step2[i]) ? blue_weights(s, n)
                                                              : first_only(BlendPath::NoStep2);
-        double var = 0;
-        for (int a = 0; a < n; ++a) // unused estimates (w = 0) may hold NaN: skip them
-            for (int c = 0; c < n; ++c)
-                if (b.w[a] != 0.0 && b.w[c] != 0.0) var += b.w[a] * s[a][c] * b.w[c];
+        const double var = quadratic_form(b.w, s, n);
         for (int c = 0; c < 3; ++c) {
             double v = 0;
             for (int a = 0; a < n; ++a)
@@ -185,112 +179,6 @@ BlendWeights blue_weights(const double sigma[3][3], int n) {
     for (int i = 0; i < n; ++i)
         b.w[i] = x[i] / total;
     return b;
-}
-
-Step2Moments step2_moments_batch(const std::vector<std::vector<float>>& d_batches,
-                                 const std::vector<std::vector<float>>& f_batches) {
-    const size_t K = d_batches.size();
-    if (K < 2 || f_batches.size() != K)
-        throw std::invalid_argument(
-            fmt::format("blend: batch variances need K >= 2 batches of D and F, got {} and {}", K,
-                        f_batches.size()));
-    const size_t n = d_batches[0].size();
-    for (size_t k = 0; k < K; ++k)
-        if (d_batches[k].size() != n || f_batches[k].size() != n)
-            throw std::invalid_argument(fmt::format("blend: batch {} has a different size", k));
-    Step2Moments m;
-    m.var_d.resize(n);
-    m.var_f.resize(n);
-    m.cov_df.resize(n);
-    const double norm = 1.0 / ((double)K * (double)(K - 1));
-    for (size_t i = 0; i < n; ++i) {
-        double md = 0, mf = 0;
-        for (size_t k = 0; k < K; ++k) {
-            md += d_batches[k][i];
-            mf += f_batches[k][i];
-        }
-        md /= (double)K;
-        mf /= (double)K;
-        double sdd = 0, sff = 0, sdf = 0;
-        for (size_t k = 0; k < K; ++k) {
-            double dd = d_batches[k][i] - md, df = f_batches[k][i] - mf;
-            sdd += dd * dd;
-            sff += df * df;
-            sdf += dd * df;
-        }
-        m.var_d[i] = (float)(sdd * norm);
-        m.var_f[i] = (float)(sff * norm);
-        m.cov_df[i] = (float)(sdf * norm);
-    }
-    return m;
-}
-
-Step2Moments step2_moments_per_sample(const PerSampleSums& s) {
-    const size_t pixels = s.count.size();
-    for (const std::vector<double>* v : {&s.sum_d, &s.sum_f, &s.sum_dd, &s.sum_ff, &s.sum_df})
-        if (v->size() != 3 * pixels)
-            throw std::invalid_argument(fmt::format(
-                "blend: per-sample sums of {} floats for {} pixels (rgb)", v->size(), pixels));
-    Step2Moments m;
-    m.var_d.resize(3 * pixels);
-    m.var_f.resize(3 * pixels);
-    m.cov_df.resize(3 * pixels);
-    for (size_t i = 0; i < 3 * pixels; ++i) {
-        double n = s.count[i / 3];
-        if (!(n >= 2.0)) {
-            m.var_d[i] = m.var_f[i] = m.cov_df[i] = 0.0f;
-            continue;
-        }
-        // (Σxy − Σx Σy / n) / (n − 1) is the sample covariance; / n more for that of the means.
-        const double norm = 1.0 / (n * (n - 1.0));
-        m.var_d[i] = (float)((s.sum_dd[i] - s.sum_d[i] * s.sum_d[i] / n) * norm);
-        m.var_f[i] = (float)((s.sum_ff[i] - s.sum_f[i] * s.sum_f[i] / n) * norm);
-        m.cov_df[i] = (float)((s.sum_df[i] - s.sum_d[i] * s.sum_f[i] / n) * norm);
-    }
-    return m;
-}
-
-namespace {
-
-size_t check_step2(const Step2Moments& m, const std::vector<float>& var_h) {
-    const size_t pixels = m.var_d.size() / 3;
-    check_rgb(m.var_d, pixels, "V_D2");
-    check_rgb(m.var_f, pixels, "V_F");
-    check_rgb(m.cov_df, pixels, "Cov(D2, F)");
-    if (!var_h.empty()) check_rgb(var_h, pixels, "V_H");
-    return pixels;
-}
-
-} // namespace
-
-std::vector<float> assemble_sigma(const std::vector<float>& var_h, const std::vector<float>& var_d1,
-                                  const Step2Moments& step2) {
-    const size_t pixels = check_step2(step2, var_h);
-    check_rgb(var_d1, pixels, "V_D1");
-    std::vector<float> sigma(kSigmaEntries3 * pixels);
-    for (size_t i = 0; i < pixels; ++i) {
-        const double vh = channel_sum(var_h, i);
-        float* s = &sigma[kSigmaEntries3 * i];
-        s[0] = (float)(vh + channel_sum(var_d1, i));      // Σ11: CV = H_M + <D>_N1
-        s[1] = (float)vh;                                 // Σ12: CV and reuse share H_M
-        s[2] = 0.0f;                                      // Σ13: <D>_N1 is independent of step 2
-        s[3] = (float)(vh + channel_sum(step2.var_d, i)); // Σ22: reuse = H_M + <D>_N2
-        s[4] = (float)channel_sum(step2.cov_df, i);       // Σ23: Cov(<D>_N2, <F>_N2)
-        s[5] = (float)channel_sum(step2.var_f, i);        // Σ33: re-render = <F>_N2
-    }
-    return sigma;
-}
-
-std::vector<float> assemble_sigma_2(const std::vector<float>& var_h, const Step2Moments& step2) {
-    const size_t pixels = check_step2(step2, var_h);
-    std::vector<float> sigma(kSigmaEntries2 * pixels);
-    for (size_t i = 0; i < pixels; ++i) {
-        float* s = &sigma[kSigmaEntries2 * i];
-        s[0] = (float)(channel_sum(var_h, i) + channel_sum(step2.var_d, i));
-        s[1] = (float)channel_sum(step2.cov_df, i);
-        s[2] = (float)channel_sum(step2.var_f, i);
-    }
-    return sigma;
 }
 
 BlendResult blend_images(const std::vector<float>& cv, const std::vector<float>& reuse,

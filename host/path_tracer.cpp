@@ -1,5 +1,6 @@
 #include "host/path_tracer.h"
 
+#include "host/estimators.h"
 #include "host/kernel_program.h"
 #include "host/progress.h"
 
@@ -75,8 +76,8 @@ RenderedImage render_path_traced(Device& device, const cl::Program& program,
     for (size_t i = 0; i < pixels; ++i) {
         for (int c = 0; c < 3; ++c) {
             img.mean[i * 3 + c] = mean4[i * 4 + c];
-            // Sample variance M2 / (n - 1), divided by n for the variance of the mean.
-            img.variance[i * 3 + c] = n > 1 ? (float)(m24[i * 4 + c] / ((n - 1) * n)) : 0.0f;
+            // Welford's M2 of the samples: the variance of their mean (host/estimators.h).
+            img.variance[i * 3 + c] = (float)mean_covariance(m24[i * 4 + c], n);
         }
         img.nonfinite_samples += bad[i];
         img.rays += rays[i];

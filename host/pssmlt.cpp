@@ -1,5 +1,6 @@
 #include "host/pssmlt.h"
 
+#include "host/estimators.h"
 #include "host/kernel_program.h"
 #include "host/path_tracer.h"
 #include "host/progress.h"
@@ -136,9 +137,8 @@ MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene&
             sum2 += v * v;
             cdf[i] = sum;
         }
-        double mean = sum / boot;
-        res.b[k] = R * mean;
-        res.bootstrap_var[k] = mean > 0 ? (sum2 / boot - mean * mean) / (boot * mean * mean) : 0;
+        res.b[k] = R * (sum / boot);
+        res.bootstrap_var[k] = bootstrap_relative_variance(sum, sum2, boot);
         for (uint32_t c = 0; c < cpb; ++c) {
             double u = hash_uniform(rng_key(MLT_RNG_START, o.seed, (uint)k, c), 0u) * sum;
             size_t i = std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin();
@@ -259,44 +259,6 @@ RenderedImage render_mlt_image(Device& device, const cl::Program& program, const
         fmt::print(stderr, "warning: {} splat components exceeded the bound and were clamped\n",
                    r.stats.counts[MLT_STAT_CLAMPED]);
     return img;
-}
-
-std::vector<float> per_sample_variance(const MltResult& r, const std::vector<float>& scale) {
-    if (r.moments.empty())
-        throw std::logic_error("per_sample_variance needs MltOptions::per_sample");
-    const size_t pixels = (size_t)r.width * r.height, K = r.moments.size();
-    std::vector<float> var(pixels * 3, 0.0f);
-    for (size_t p = 0; p < pixels; ++p) {
-        double s = scale.empty() ? 1.0 : scale[p];
-        for (int c = 0; c < 3; ++c) {
-            double sum = 0;
-            for (size_t k = 0; k < K; ++k) {
-                const double* m = &r.moments[k][p * MLT_MOMENTS_PER_PIXEL];
-                double n = m[0], x = r.film_a[k][p * 3 + c] / s;
-                if (n > 0) sum += std::fmax(0.0, m[1 + c] / (s * s) - x * x / n);
-            }
-            var[p * 3 + c] = (float)(sum / ((double)K * K));
-        }
-    }
-    return var;
-}
-
-void batch_mean_and_variance(const std::vector<std::vector<float>>& batches,
-                             std::vector<float>& mean, std::vector<float>& variance) {
-    const size_t K = batches.size(), n = K ? batches[0].size() : 0;
-    mean.assign(n, 0.0f);
-    variance.assign(n, 0.0f);
-    for (size_t i = 0; i < n; ++i) {
-        double m = 0;
-        for (size_t k = 0; k < K; ++k)
-            m += batches[k][i];
-        m /= (double)K;
-        double ss = 0;
-        for (size_t k = 0; k < K; ++k)
-            ss += (batches[k][i] - m) * (batches[k][i] - m);
-        mean[i] = (float)m;
-        variance[i] = K > 1 ? (float)(ss / (double)(K * (K - 1))) : 0.0f;
-    }
 }
 
 } // namespace mltedit

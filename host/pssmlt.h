@@ -3,7 +3,7 @@
 //
 // K batches of chains run side by side in every launch; each batch has its own bootstrap pool,
 // normalisation b_k = |R| * mean(I) and films, so the batch images X_k are independent and the
-// variance of their mean is estimated from the batches (ALGORITHM.md §5).
+// variance of their mean is estimated from the batches (ALGORITHM.md §5, host/estimators.h).
 #pragma once
 
 #include "host/device.h"
@@ -65,6 +65,8 @@ struct MltResult {
 // mutations, rounded down to a multiple of the batch count.
 int default_chain_count(double total_mutations, int batches);
 
+// One run of the chains: check the options and size the run, allocate the device buffers,
+// bootstrap (b_k and the start states), run the chains, resolve the films into MltResult.
 MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene& scene,
                   const MltOptions& options);
 
@@ -76,16 +78,5 @@ struct RenderedImage;
 RenderedImage render_mlt_image(Device& device, const cl::Program& program, const DeviceScene& scene,
                                const MltOptions& options,
                                std::map<std::string, std::string>& metadata);
-
-// The paper's per-sample variance of mean_k X_k (`--variance per-sample`): the n = sum w splats
-// of a pixel are treated as independent samples, so Var(X_k) = c_k^2 sum w x^2 - X_k^2 / n, and
-// the mean of K batches has Var = sum_k Var(X_k) / K^2. It ignores the correlation of a chain's
-// successive states (ALGORITHM.md §5). `scale` divides x per pixel (the step-2 importance; empty =
-// 1). Film A only; rgb per pixel.
-std::vector<float> per_sample_variance(const MltResult& r, const std::vector<float>& scale = {});
-
-// mean_k X_k and the variance of that mean, Σ_k (X_k - X̄)² / (K (K - 1)), per pixel and channel.
-void batch_mean_and_variance(const std::vector<std::vector<float>>& batches,
-                             std::vector<float>& mean, std::vector<float>& variance);
 
 } // namespace mltedit

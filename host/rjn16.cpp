@@ -9,6 +9,39 @@
 #include <chrono>
 
 namespace mltedit {
+namespace {
+
+// The kernel's five float4 accumulators per pixel, in kernels/rjn16.cl's order: mean(d), mean(f),
+// M2(d), M2(f) and the co-moment of (d, f), with d = c^f_T - c^h_S and f = c^f_T.
+constexpr int kAccumulators = 5;
+
+std::vector<float> rgb_of(const std::vector<float>& rgba, size_t pixels) {
+    std::vector<float> v(pixels * 3);
+    for (size_t p = 0; p < pixels; ++p)
+        for (int c = 0; c < 3; ++c)
+            v[p * 3 + c] = rgba[p * 4 + c];
+    return v;
+}
+
+std::vector<double> to_double(const std::vector<float>& v) {
+    return std::vector<double>(v.begin(), v.end());
+}
+
+// The means and, from the co-moments, their per-sample moments: the samples are independent,
+// so the per-sample formula is exact here (ALGORITHM.md §5; host/estimators.h).
+void resolve(const std::vector<std::vector<float>>& acc, size_t pixels, int spp,
+             Rjn16Samples& out) {
+    out.mean_d = rgb_of(acc[0], pixels);
+    out.mean_f = rgb_of(acc[1], pixels);
+    PerSampleSums centred; // Welford's co-moments: sum_d, sum_f stay empty
+    centred.count.assign(pixels, (double)spp);
+    centred.sum_dd = to_double(rgb_of(acc[2], pixels));
+    centred.sum_ff = to_double(rgb_of(acc[3], pixels));
+    centred.sum_df = to_double(rgb_of(acc[4], pixels));
+    out.moments = step2_moments_per_sample(centred);
+}
+
+} // namespace
 
 Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
                                   const DeviceScene& scene, int spp, uint32_t seed, bool quiet) {
@@ -18,7 +51,7 @@ Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
     const size_t pixels = (size_t)scene.info.width * scene.info.height;
     const size_t bytes = pixels * 4 * sizeof(float);
     std::vector<cl::Buffer> acc;
-    for (int i = 0; i < 5; ++i) {
+    for (int i = 0; i < kAccumulators; ++i) {
         acc.emplace_back(device.context(), CL_MEM_READ_WRITE, bytes);
         device.queue().enqueueFillBuffer(acc.back(), 0.0f, 0, bytes);
     }
@@ -27,7 +60,7 @@ Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
     args.scene(scene);
     const size_t pass_arg = args.index_of_next();
     args.value(PtPass{});
-    for (int i = 0; i < 5; ++i)
+    for (int i = 0; i < kAccumulators; ++i)
         args.buffer<cl_float4>(acc[i]);
     args.done();
     // Half the paths of a path-tracing pass per launch: every sample is two traces.
@@ -46,32 +79,13 @@ Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
     }
     progress.done();
     Rjn16Samples out;
-    out.spp = spp;
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.spp = spp;
     out.traces = 2ull * pixels * (uint64_t)spp;
-    std::vector<std::vector<float>> host(5, std::vector<float>(pixels * 4));
-    for (int i = 0; i < 5; ++i)
+    std::vector<std::vector<float>> host(kAccumulators, std::vector<float>(pixels * 4));
+    for (int i = 0; i < kAccumulators; ++i)
         device.queue().enqueueReadBuffer(acc[i], CL_TRUE, 0, bytes, host[i].data());
-    auto rgb = [&](int i) {
-        std::vector<float> v(pixels * 3);
-        for (size_t p = 0; p < pixels; ++p)
-            for (int c = 0; c < 3; ++c)
-                v[p * 3 + c] = host[i][p * 4 + c];
-        return v;
-    };
-    out.mean_d = rgb(0);
-    out.mean_f = rgb(1);
-    // Per-sample statistics are valid here: the samples are independent (ALGORITHM.md §5).
-    const double n = spp, denom = n > 1 ? (n - 1) * n : 0;
-    std::vector<float> m2d = rgb(2), m2f = rgb(3), cdf = rgb(4);
-    out.moments.var_d.resize(pixels * 3);
-    out.moments.var_f.resize(pixels * 3);
-    out.moments.cov_df.resize(pixels * 3);
-    for (size_t i = 0; i < pixels * 3; ++i) {
-        out.moments.var_d[i] = denom > 0 ? (float)(m2d[i] / denom) : 0.0f;
-        out.moments.var_f[i] = denom > 0 ? (float)(m2f[i] / denom) : 0.0f;
-        out.moments.cov_df[i] = denom > 0 ? (float)(cdf[i] / denom) : 0.0f;
-    }
+    resolve(host, pixels, spp, out);
     return out;
 }
 

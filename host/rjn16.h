@@ -2,7 +2,7 @@
 // and in T with single-scene contributions.
 #pragma once
 
-#include "host/blend.h"
+#include "host/estimators.h"
 #include "host/device.h"
 #include "host/scene_setup.h"
 

@@ -2,6 +2,7 @@
 // fallback path, Σ assembled from batch and per-sample moments, and a Monte Carlo check that the
 // blend of unbiased correlated estimates is unbiased with the predicted variance wᵀΣw.
 #include "host/blend.h"
+#include "host/estimators.h"
 #include "stats.h"
 
 #include <catch2/catch.hpp>

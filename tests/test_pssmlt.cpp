@@ -1,6 +1,7 @@
 // Single-scene PSSMLT (kernels/pssmlt.cl) converges to the path tracer's image: per 8x8 block and
 // for the image mean, with Student-t(K - 1) quantiles over the K batches and a Šidák correction.
 #include "block_test.h"
+#include "host/estimators.h"
 #include "render_harness.h"
 
 #include <catch2/catch.hpp>
