@@ -11,6 +11,26 @@
 
 namespace mltedit {
 
+double run_passes(Device& device, cl::Kernel& kernel, KernelArgs& args, size_t pass_arg,
+                  size_t pixels, int spp, int per_pass, uint32_t seed, const char* label,
+                  bool quiet) {
+    Progress progress(label, quiet);
+    auto t0 = std::chrono::steady_clock::now();
+    for (int begin = 0; begin < spp; begin += per_pass) {
+        PtPass pass{};
+        pass.seed = seed;
+        pass.sample_begin = (uint)begin;
+        pass.samples = (uint)std::min(per_pass, spp - begin);
+        args.reset(pass_arg, pass);
+        run_kernel_1d(device, kernel, pixels);
+        int done = begin + (int)pass.samples;
+        progress.update((double)done / spp, fmt::format("{}/{} spp", done, spp));
+    }
+    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    progress.done();
+    return seconds;
+}
+
 RenderedImage render_path_traced(Device& device, const cl::Program& program,
                                  const DeviceScene& scene, const PathTraceOptions& options) {
     if (scene.info.num_scenes != 1u)
@@ -46,20 +66,8 @@ RenderedImage render_path_traced(Device& device, const cl::Program& program,
     int per_pass = options.samples_per_pass > 0
                        ? options.samples_per_pass
                        : (int)std::clamp<size_t>((1u << 20) / std::max<size_t>(pixels, 1), 1, 64);
-    Progress progress("render", options.quiet);
-    auto t0 = std::chrono::steady_clock::now();
-    for (int begin = 0; begin < options.spp; begin += per_pass) {
-        PtPass pass{};
-        pass.seed = options.seed;
-        pass.sample_begin = (uint)begin;
-        pass.samples = (uint)std::min(per_pass, options.spp - begin);
-        args.reset(pass_arg, pass);
-        run_kernel_1d(device, k, pixels);
-        int done = begin + (int)pass.samples;
-        progress.update((double)done / options.spp, fmt::format("{}/{} spp", done, options.spp));
-    }
-    img.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    progress.done();
+    img.seconds = run_passes(device, k, args, pass_arg, pixels, options.spp, per_pass, options.seed,
+                             "render", options.quiet);
     img.paths = (uint64_t)pixels * (uint64_t)options.spp;
 
     std::vector<float> mean4(pixels * 4), m24(pixels * 4);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "host/device.h"
+#include "host/kernel_args.h"
 #include "host/scene_setup.h"
 
 #include <cstdint>
@@ -33,5 +34,13 @@ struct RenderedImage {
 // materials as the source table).
 RenderedImage render_path_traced(Device& device, const cl::Program& program,
                                  const DeviceScene& scene, const PathTraceOptions& options);
+
+// The pass loop of the independent-sample kernels (render_pt, render_rjn16): launches `kernel`
+// over `pixels` work-items in passes of at most `per_pass` samples per pixel until `spp` are
+// done, re-setting the PtPass argument at `pass_arg` (seed, first sample, count) each time, with
+// a progress line "label: ... done/spp spp". Returns the passes' wall time in seconds.
+double run_passes(Device& device, cl::Kernel& kernel, KernelArgs& args, size_t pass_arg,
+                  size_t pixels, int spp, int per_pass, uint32_t seed, const char* label,
+                  bool quiet);
 
 } // namespace mltedit

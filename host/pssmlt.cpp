@@ -42,31 +42,68 @@ int default_chain_count(double total_mutations, int batches) {
     return std::max(batches, chains / batches * batches);
 }
 
-MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene& scene,
-                  const MltOptions& o) {
+namespace {
+
+// The device memory of one run: chain state (counted in MltResult::state_bytes) and the films.
+struct ChainBuffers {
+    cl::Buffer importance, targets, start, u_cur, u_prop, states, stats, film_a, film_b, visits,
+        moments;
+};
+
+// One run of the K batches of chains (ALGORITHM.md §3), in the order run_mlt calls its steps.
+struct ChainRun {
+    ChainRun(Device& d, const cl::Program& pr, const DeviceScene& s, const MltOptions& opt)
+        : device(d), program(pr), scene(s), o(opt) {}
+
+    Device& device;
+    const cl::Program& program;
+    const DeviceScene& scene;
+    const MltOptions& o;
+    uint32_t pixels = 0, dims = 0, cpb = 0, mpc = 0, boot = 0; // cpb, mpc: per batch, per chain
+    int K = 0, chains = 0;
+    bool pair = false;
+    MltParams p{};
+    ChainBuffers buf;
+    MltResult res;
+
+    void plan();
+    void allocate();
+    void bootstrap();
+    void run();
+    MltResult resolve();
+
+  private:
+    std::vector<uint32_t> choose_starts(const std::vector<float>& pool);
+    void init_chains();
+    void resolve_films();
+    void resolve_moments();
+};
+
+// Checks the options and sizes the run: chains, mutations per chain, the fixed-point scales.
+void ChainRun::plan() {
     if (o.batches < 1) throw std::invalid_argument("--batches must be at least 1");
     if (!(o.spp > 0)) throw std::invalid_argument("--spp must be positive");
     if (o.p_large < 0 || o.p_large > 1 || o.p_flip < 0 || o.p_flip > 1)
         throw std::invalid_argument("--plarge and --pflip must lie in [0, 1]");
     const SceneInfo& info = scene.info;
-    const uint32_t pixels = info.width * info.height;
-    const uint32_t dims = MLT_NUM_DIMS(info.max_depth);
-    const int K = o.batches;
+    pixels = info.width * info.height;
+    dims = MLT_NUM_DIMS(info.max_depth);
+    K = o.batches;
     double total = o.spp * pixels;
-    int chains = o.chains > 0 ? o.chains : default_chain_count(total, K);
+    chains = o.chains > 0 ? o.chains : default_chain_count(total, K);
     if (chains % K != 0)
         throw std::invalid_argument(
             fmt::format("--chains {} is not a multiple of --batches {}", chains, K));
-    const uint32_t cpb = (uint32_t)(chains / K);
-    const uint32_t mpc = (uint32_t)std::ceil(total / chains); // mutations per chain
+    cpb = (uint32_t)(chains / K);
+    mpc = (uint32_t)std::ceil(total / chains);
     if ((double)mpc * (2.0 * dims + 4) >= 4294967296.0)
         throw std::invalid_argument(fmt::format(
             "{} mutations per chain exceed one chain's random stream: use more --chains", mpc));
-    const uint32_t boot = (uint32_t)std::max(1, o.bootstrap / K);
+    boot = (uint32_t)std::max(1, o.bootstrap / K);
     if (!o.importance.empty() && o.importance.size() != pixels)
         throw std::invalid_argument("importance image has the wrong size");
+    pair = o.target == MLT_TARGET_PAIR;
 
-    MltParams p{};
     p.seed = o.seed;
     p.target = o.target;
     p.dims = dims;
@@ -88,43 +125,39 @@ MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene&
     p.per_sample = o.per_sample ? 1u : 0u;
     p.moment_scale =
         (float)std::ldexp(1.0, std::min(40, (int)std::floor(std::log2(max_moment_scale))));
+}
 
-    MltResult res;
-    res.width = (int)info.width;
-    res.height = (int)info.height;
+void ChainRun::allocate() {
+    size_t bytes = 0, state_bytes = 0;
+    buf.importance = device_buffer<float>(device, pixels, bytes);
+    std::vector<float> imp = o.importance.empty() ? std::vector<float>(pixels, 1.0f) : o.importance;
+    device.queue().enqueueWriteBuffer(buf.importance, CL_TRUE, 0, pixels * sizeof(float),
+                                      imp.data());
+    buf.targets = device_buffer<float>(device, (size_t)K * boot, bytes);
+    buf.start = device_buffer<uint32_t>(device, chains, state_bytes);
+    buf.u_cur = device_buffer<float>(device, (size_t)chains * dims, state_bytes);
+    buf.u_prop = device_buffer<float>(device, (size_t)chains * dims, state_bytes);
+    buf.states = device_buffer<ChainState>(device, chains, state_bytes);
+    buf.stats = device_buffer<uint32_t>(device, (size_t)chains * MLT_STAT_COUNT, state_bytes);
+    size_t film_len = (size_t)K * pixels * 3;
+    buf.film_a = device_buffer<cl_long>(device, film_len, bytes);
+    buf.film_b = device_buffer<cl_long>(device, pair ? film_len : 1, bytes);
+    buf.visits = device_buffer<uint32_t>(device, pixels, bytes);
+    const size_t moments_len = o.per_sample ? (size_t)K * pixels * MLT_MOMENTS_PER_PIXEL : 1;
+    buf.moments = device_buffer<cl_long>(device, moments_len, bytes);
+    res.width = (int)scene.info.width;
+    res.height = (int)scene.info.height;
     res.batches = K;
     res.chains = chains;
     res.spp_per_batch = (double)cpb * mpc / pixels;
     res.mutations = (uint64_t)chains * mpc;
-    const bool pair = o.target == MLT_TARGET_PAIR;
-
-    size_t bytes = 0, state_bytes = 0;
-    cl::Buffer importance = device_buffer<float>(device, pixels, bytes);
-    std::vector<float> imp = o.importance.empty() ? std::vector<float>(pixels, 1.0f) : o.importance;
-    device.queue().enqueueWriteBuffer(importance, CL_TRUE, 0, pixels * sizeof(float), imp.data());
-    cl::Buffer targets = device_buffer<float>(device, (size_t)K * boot, bytes);
-    cl::Buffer start = device_buffer<uint32_t>(device, chains, state_bytes);
-    cl::Buffer u_cur = device_buffer<float>(device, (size_t)chains * dims, state_bytes);
-    cl::Buffer u_prop = device_buffer<float>(device, (size_t)chains * dims, state_bytes);
-    cl::Buffer states = device_buffer<ChainState>(device, chains, state_bytes);
-    cl::Buffer stats =
-        device_buffer<uint32_t>(device, (size_t)chains * MLT_STAT_COUNT, state_bytes);
-    size_t film_len = (size_t)K * pixels * 3;
-    cl::Buffer film_a = device_buffer<cl_long>(device, film_len, bytes);
-    cl::Buffer film_b = device_buffer<cl_long>(device, pair ? film_len : 1, bytes);
-    cl::Buffer visits = device_buffer<uint32_t>(device, pixels, bytes);
-    const size_t moments_len = o.per_sample ? (size_t)K * pixels * MLT_MOMENTS_PER_PIXEL : 1;
-    cl::Buffer moments = device_buffer<cl_long>(device, moments_len, bytes);
     res.state_bytes = state_bytes;
+}
 
-    // 1. Bootstrap: I of every pool sample, then b_k and the start states on the host.
-    auto t0 = Clock::now();
-    cl::Kernel kb(program, "mlt_bootstrap");
-    KernelArgs(kb).scene(scene).value(p).buffer<float>(importance).buffer<float>(targets).done();
-    run_kernel_1d(device, kb, (size_t)K * boot);
-    std::vector<float> pool((size_t)K * boot);
-    device.queue().enqueueReadBuffer(targets, CL_TRUE, 0, pool.size() * sizeof(float), pool.data());
-    const double R = info.num_scenes; // |R|: forget it and the image is half-scale
+// Per batch k: b_k = |R| mean(I) over its pool, and each chain's start drawn from the pool in
+// proportion to I (ALGORITHM.md §3). |R|: forget it and the image is half-scale.
+std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool) {
+    const double R = scene.info.num_scenes;
     std::vector<uint32_t> start_index(chains);
     res.b.resize(K);
     res.bootstrap_var.resize(K);
@@ -145,36 +178,60 @@ MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene&
             start_index[(size_t)k * cpb + c] = (uint32_t)std::min<size_t>(i, boot - 1);
         }
     }
-    device.queue().enqueueWriteBuffer(start, CL_TRUE, 0, chains * sizeof(uint32_t),
-                                      start_index.data());
+    return start_index;
+}
+
+void ChainRun::init_chains() {
     cl::Kernel ki(program, "mlt_init");
     KernelArgs(ki)
         .scene(scene)
         .value(p)
-        .buffer<float>(importance)
-        .buffer<uint32_t>(start)
-        .buffer<float>(u_cur)
-        .buffer<ChainState>(states)
+        .buffer<float>(buf.importance)
+        .buffer<uint32_t>(buf.start)
+        .buffer<float>(buf.u_cur)
+        .buffer<ChainState>(buf.states)
         .done();
     run_kernel_1d(device, ki, chains);
-    res.seconds_bootstrap = seconds_since(t0);
+}
 
-    // 2. The chains, in launches of about 2^20 mutations for the progress line.
-    t0 = Clock::now();
+// I of every pool sample on the device, then b_k and the start states.
+void ChainRun::bootstrap() {
+    auto t0 = Clock::now();
+    cl::Kernel kb(program, "mlt_bootstrap");
+    KernelArgs(kb)
+        .scene(scene)
+        .value(p)
+        .buffer<float>(buf.importance)
+        .buffer<float>(buf.targets)
+        .done();
+    run_kernel_1d(device, kb, (size_t)K * boot);
+    std::vector<float> pool((size_t)K * boot);
+    device.queue().enqueueReadBuffer(buf.targets, CL_TRUE, 0, pool.size() * sizeof(float),
+                                     pool.data());
+    std::vector<uint32_t> start_index = choose_starts(pool);
+    device.queue().enqueueWriteBuffer(buf.start, CL_TRUE, 0, chains * sizeof(uint32_t),
+                                      start_index.data());
+    init_chains();
+    res.seconds_bootstrap = seconds_since(t0);
+}
+
+// The chains, in launches of about 2^20 mutations for the progress line.
+void ChainRun::run() {
+    auto t0 = Clock::now();
     cl::Kernel ks(program, "mlt_step");
     KernelArgs step_args(ks);
     step_args.scene(scene);
     const size_t params_arg = step_args.index_of_next();
     step_args.value(p)
-        .buffer<float>(importance)
-        .buffer<float>(u_cur)
-        .buffer<float>(u_prop)
-        .buffer<ChainState>(states)
-        .buffer<cl_long>(film_a)
-        .buffer<cl_long>(film_b)
-        .buffer<uint32_t>(stats)
-        .buffer<uint32_t>(visits)
-        .buffer<cl_long>(moments)
+        .buffer<float>(buf.importance)
+        .buffer<float>(buf.u_cur)
+        .buffer<float>(buf.u_prop)
+        .buffer<ChainState>(buf.states)
+        .buffer<cl_long>(buf.film_a)
+        .buffer<cl_long>(buf.film_b)
+        .buffer<uint32_t>(buf.stats)
+        .buffer<uint32_t>(buf.visits)
+        .buffer<cl_long>(buf.moments)
         .done();
     uint32_t per_launch = std::max<uint32_t>(1, (1u << 20) / (uint32_t)chains);
     Progress progress("mlt", o.quiet);
@@ -187,12 +244,16 @@ MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene&
     }
     progress.done();
     res.seconds_chains = seconds_since(t0);
+}
 
-    // 3. Resolve: X_k = b_k / spp_k * (sum of splats) / scale.
+// X_k = b_k / spp_k * (sum of splats) / scale.
+void ChainRun::resolve_films() {
+    const size_t film_len = (size_t)K * pixels * 3;
     std::vector<cl_long> fa(film_len), fb(pair ? film_len : 0);
-    device.queue().enqueueReadBuffer(film_a, CL_TRUE, 0, film_len * sizeof(cl_long), fa.data());
+    device.queue().enqueueReadBuffer(buf.film_a, CL_TRUE, 0, film_len * sizeof(cl_long), fa.data());
     if (pair)
-        device.queue().enqueueReadBuffer(film_b, CL_TRUE, 0, film_len * sizeof(cl_long), fb.data());
+        device.queue().enqueueReadBuffer(buf.film_b, CL_TRUE, 0, film_len * sizeof(cl_long),
+                                         fb.data());
     res.film_a.assign(K, std::vector<float>(pixels * 3));
     if (pair) res.film_b.assign(K, std::vector<float>(pixels * 3));
     for (int k = 0; k < K; ++k) {
@@ -202,27 +263,47 @@ MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene&
             if (pair) res.film_b[k][i] = (float)(fb[(size_t)k * pixels * 3 + i] * f);
         }
     }
-    res.visits.resize(pixels);
-    device.queue().enqueueReadBuffer(visits, CL_TRUE, 0, pixels * sizeof(uint32_t),
-                                     res.visits.data());
-    if (o.per_sample) {
-        std::vector<cl_long> m(moments_len);
-        device.queue().enqueueReadBuffer(moments, CL_TRUE, 0, moments_len * sizeof(cl_long),
-                                         m.data());
-        res.moments.assign(K, std::vector<double>((size_t)pixels * MLT_MOMENTS_PER_PIXEL));
-        for (int k = 0; k < K; ++k) {
-            double c = res.b[k] / res.spp_per_batch;
-            for (size_t i = 0; i < (size_t)pixels * MLT_MOMENTS_PER_PIXEL; ++i) {
-                double v = m[(size_t)k * pixels * MLT_MOMENTS_PER_PIXEL + i] / p.moment_scale;
-                res.moments[k][i] = i % MLT_MOMENTS_PER_PIXEL == 0 ? v : v * c * c;
-            }
+}
+
+// n = sum w as it is; the second moments scaled by c_k^2, c_k = b_k / spp_k (MltResult::moments).
+void ChainRun::resolve_moments() {
+    const size_t per_batch = (size_t)pixels * MLT_MOMENTS_PER_PIXEL;
+    std::vector<cl_long> m(K * per_batch);
+    device.queue().enqueueReadBuffer(buf.moments, CL_TRUE, 0, m.size() * sizeof(cl_long), m.data());
+    res.moments.assign(K, std::vector<double>(per_batch));
+    for (int k = 0; k < K; ++k) {
+        double c = res.b[k] / res.spp_per_batch;
+        for (size_t i = 0; i < per_batch; ++i) {
+            double v = m[(size_t)k * per_batch + i] / p.moment_scale;
+            res.moments[k][i] = i % MLT_MOMENTS_PER_PIXEL == 0 ? v : v * c * c;
         }
     }
+}
+
+MltResult ChainRun::resolve() {
+    resolve_films();
+    res.visits.resize(pixels);
+    device.queue().enqueueReadBuffer(buf.visits, CL_TRUE, 0, pixels * sizeof(uint32_t),
+                                     res.visits.data());
+    if (o.per_sample) resolve_moments();
     std::vector<uint32_t> st((size_t)chains * MLT_STAT_COUNT);
-    device.queue().enqueueReadBuffer(stats, CL_TRUE, 0, st.size() * sizeof(uint32_t), st.data());
+    device.queue().enqueueReadBuffer(buf.stats, CL_TRUE, 0, st.size() * sizeof(uint32_t),
+                                     st.data());
     for (size_t i = 0; i < st.size(); ++i)
         res.stats.counts[i % MLT_STAT_COUNT] += st[i];
-    return res;
+    return std::move(res);
+}
+
+} // namespace
+
+MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene& scene,
+                  const MltOptions& options) {
+    ChainRun run(device, program, scene, options);
+    run.plan();
+    run.allocate();
+    run.bootstrap();
+    run.run();
+    return run.resolve();
 }
 
 RenderedImage render_mlt_image(Device& device, const cl::Program& program, const DeviceScene& scene,

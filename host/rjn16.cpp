@@ -1,12 +1,9 @@
 #include "host/rjn16.h"
 
 #include "host/kernel_program.h"
-#include "host/progress.h"
-
-#include <fmt/format.h>
+#include "host/path_tracer.h"
 
 #include <algorithm>
-#include <chrono>
 
 namespace mltedit {
 namespace {
@@ -65,21 +62,9 @@ Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
     args.done();
     // Half the paths of a path-tracing pass per launch: every sample is two traces.
     int per_pass = (int)std::clamp<size_t>((1u << 19) / std::max<size_t>(pixels, 1), 1, 64);
-    Progress progress("rjn16", quiet);
-    auto t0 = std::chrono::steady_clock::now();
-    for (int begin = 0; begin < spp; begin += per_pass) {
-        PtPass pass{};
-        pass.seed = seed;
-        pass.sample_begin = (uint)begin;
-        pass.samples = (uint)std::min(per_pass, spp - begin);
-        args.reset(pass_arg, pass);
-        run_kernel_1d(device, k, pixels);
-        int done = begin + (int)pass.samples;
-        progress.update((double)done / spp, fmt::format("{}/{} spp", done, spp));
-    }
-    progress.done();
     Rjn16Samples out;
-    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.seconds =
+        run_passes(device, k, args, pass_arg, pixels, spp, per_pass, seed, "rjn16", quiet);
     out.spp = spp;
     out.traces = 2ull * pixels * (uint64_t)spp;
     std::vector<std::vector<float>> host(kAccumulators, std::vector<float>(pixels * 4));
