@@ -73,13 +73,14 @@ struct ChainRun {
     MltResult resolve();
 
   private:
+    void fill_params();
     std::vector<uint32_t> choose_starts(const std::vector<float>& pool);
     void init_chains();
     void resolve_films();
     void resolve_moments();
 };
 
-// Checks the options and sizes the run: chains, mutations per chain, the fixed-point scales.
+// Checks the options and sizes the run: chains, mutations per chain, bootstrap pool.
 void ChainRun::plan() {
     if (o.batches < 1) throw std::invalid_argument("--batches must be at least 1");
     if (!(o.spp > 0)) throw std::invalid_argument("--spp must be positive");
@@ -103,7 +104,11 @@ void ChainRun::plan() {
     if (!o.importance.empty() && o.importance.size() != pixels)
         throw std::invalid_argument("importance image has the wrong size");
     pair = o.target == MLT_TARGET_PAIR;
+    fill_params();
+}
 
+// The kernels' parameters, with the fixed-point scales the sizes allow.
+void ChainRun::fill_params() {
     p.seed = o.seed;
     p.target = o.target;
     p.dims = dims;

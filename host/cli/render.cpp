@@ -34,114 +34,131 @@ float diverging_scale(const std::vector<float>& rgb) {
     return y[k] > 0 ? y[k] : 1.0f;
 }
 
+struct RenderCli {
+    CommonOptions o;
+    std::string integrator = "path", edit;
+    MltOptions mlt;
+};
+
+// S, and T when --edit is given (with its warnings and the edit's summary on stderr).
+std::optional<SceneDesc> load_target(const RenderCli& c, const SceneDesc& source) {
+    if (c.edit.empty()) return std::nullopt;
+    SceneDesc target = apply_edit(source, c.edit, LoadOptions{c.o.lenient});
+    if (!c.o.quiet) {
+        for (const std::string& w : target.warnings)
+            fmt::print(stderr, "{}\n", w);
+        std::vector<std::string> names = edited_material_names(source, target);
+        fmt::print(stderr, "edit: {}\n",
+                   names.empty() ? "no material changes"
+                                 : fmt::format("changes {}", fmt::join(names, ", ")));
+    }
+    return target;
+}
+
+RenderedImage render_image(const RenderCli& c, Device& device, const cl::Program& program,
+                           const DeviceScene& scene, int spp, Image& out) {
+    if (c.integrator == "path") {
+        PathTraceOptions pt;
+        pt.spp = spp;
+        pt.seed = c.o.seed;
+        pt.quiet = c.o.quiet;
+        return render_path_traced(device, program, scene, pt);
+    }
+    MltOptions mo = c.mlt;
+    mo.target = c.integrator == "difference" ? MLT_TARGET_DIFFERENCE : MLT_TARGET_LUMINANCE;
+    mo.spp = spp;
+    mo.seed = c.o.seed;
+    mo.quiet = c.o.quiet;
+    return render_mlt_image(device, program, scene, mo, out.metadata);
+}
+
+void add_render_metadata(const RenderCli& c, const RenderedImage& img, const HostScene& host,
+                         const Device& device, const SceneDesc& source, Image& out) {
+    auto& md = out.metadata;
+    md["mltedit:integrator"] = c.integrator;
+    md["mltedit:spp"] = std::to_string(img.spp);
+    md["mltedit:seed"] = std::to_string(c.o.seed);
+    md["mltedit:maxdepth"] = std::to_string(host.info.max_depth);
+    md["mltedit:device"] = device.description();
+    md["mltedit:render_seconds"] = fmt::format("{:.3f}", img.seconds);
+    md["mltedit:scene"] = source.path;
+    if (!c.edit.empty()) md["mltedit:edit"] = c.edit;
+    // The hash identifies the scene whose image this is (T for an edited path/pssmlt render),
+    // so that a later re-render can check a --source image against its scene.
+    if (c.integrator != "difference")
+        md["mltedit:scene_hash"] = fmt::format("{:016x}", scene_hash(host));
+    md["mltedit:nonfinite_samples"] = std::to_string(img.nonfinite_samples);
+}
+
+int run_render(const RenderCli& c) {
+    auto t_start = std::chrono::steady_clock::now();
+    const bool difference = c.integrator == "difference";
+    if (difference && c.edit.empty())
+        throw std::runtime_error("--integrator difference needs --edit EDIT (the scene T)");
+    SceneDesc source = load_scene_verbose(c.o);
+    std::string exr = output_exr_path(c.o, source);
+    std::optional<SceneDesc> target = load_target(c, source);
+    // path and pssmlt render one scene: T if an edit was given. difference renders both.
+    const SceneDesc& single = target ? *target : source;
+    HostScene host = difference ? prepare_scene(source, &*target, scene_overrides(c.o))
+                                : prepare_scene(single, nullptr, scene_overrides(c.o));
+
+    Device device(c.o.device);
+    ProgramBuildStats build;
+    cl::Program program = build_kernel_program(device, &build);
+    if (!c.o.quiet)
+        fmt::print(stderr, "device: {}\nkernels: {} in {:.2f} s\n", device.description(),
+                   build.cache_hit ? "loaded from cache" : "compiled", build.seconds);
+    DeviceScene dscene = upload_scene(device, host);
+
+    Image out;
+    RenderedImage img =
+        render_image(c, device, program, dscene, c.o.spp > 0 ? c.o.spp : source.spp, out);
+    if (img.nonfinite_samples > 0)
+        fmt::print(stderr, "warning: {} samples were NaN or infinite and were dropped\n",
+                   img.nonfinite_samples);
+    out.width = img.width;
+    out.height = img.height;
+    out.layers.push_back({"", img.mean});
+    out.layers.push_back({"variance", img.variance});
+    add_render_metadata(c, img, host, device, source, out);
+    out.half = c.o.half;
+    write_exr(exr, out);
+    std::string png = png_path_for(exr);
+    if (difference)
+        write_png_diverging(png, img.mean, img.width, img.height, diverging_scale(img.mean));
+    else
+        write_png_srgb(png, img.mean, img.width, img.height);
+    if (!c.o.quiet) {
+        double total =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+        fmt::print(stderr,
+                   "wrote {} and {} ({}x{}, {} spp, render {:.2f} s, {:.3f} M paths/s, "
+                   "total {:.2f} s)\n",
+                   exr, png, img.width, img.height, img.spp, img.seconds,
+                   img.paths / img.seconds * 1e-6, total);
+    }
+    return 0;
+}
+
 } // namespace
 
 Command add_render_command(CLI::App& app) {
-    auto o = std::make_shared<CommonOptions>();
-    auto integrator = std::make_shared<std::string>("path");
-    auto edit = std::make_shared<std::string>();
-    auto mlt = std::make_shared<MltOptions>();
+    auto c = std::make_shared<RenderCli>();
     CLI::App* sub =
         app.add_subcommand("render", "Render a scene (or its edited version) from scratch");
-    add_common_options(*sub, *o);
-    sub->add_option("--integrator", *integrator,
+    add_common_options(*sub, c->o);
+    sub->add_option("--integrator", c->integrator,
                     "path: independent samples with next-event estimation and MIS; "
                     "pssmlt: Metropolis in primary sample space (mutations per pixel = spp); "
                     "difference: D = F - H of --edit with the two-scene chain")
         ->check(CLI::IsMember({"path", "pssmlt", "difference"}));
-    sub->add_option("--edit", *edit,
+    sub->add_option("--edit", c->edit,
                     "Edit file (MakeNamedMaterial/Texture directives) or a second scene file "
                     "giving the edited scene T")
         ->check(CLI::ExistingFile);
-    add_mlt_options(*sub, *mlt);
-    return [o, integrator, edit, mlt] {
-        auto t_start = std::chrono::steady_clock::now();
-        const bool difference = *integrator == "difference";
-        if (difference && edit->empty())
-            throw std::runtime_error("--integrator difference needs --edit EDIT (the scene T)");
-        SceneDesc source = load_scene_verbose(*o);
-        std::string exr = output_exr_path(*o, source);
-        std::optional<SceneDesc> target;
-        if (!edit->empty()) {
-            target = apply_edit(source, *edit, LoadOptions{o->lenient});
-            if (!o->quiet) {
-                for (const std::string& w : target->warnings)
-                    fmt::print(stderr, "{}\n", w);
-                std::vector<std::string> names = edited_material_names(source, *target);
-                fmt::print(stderr, "edit: {}\n",
-                           names.empty() ? "no material changes"
-                                         : fmt::format("changes {}", fmt::join(names, ", ")));
-            }
-        }
-        // path and pssmlt render one scene: T if an edit was given. difference renders both.
-        const SceneDesc& single = target ? *target : source;
-        HostScene host = difference ? prepare_scene(source, &*target, scene_overrides(*o))
-                                    : prepare_scene(single, nullptr, scene_overrides(*o));
-
-        Device device(o->device);
-        ProgramBuildStats build;
-        cl::Program program = build_kernel_program(device, &build);
-        if (!o->quiet)
-            fmt::print(stderr, "device: {}\nkernels: {} in {:.2f} s\n", device.description(),
-                       build.cache_hit ? "loaded from cache" : "compiled", build.seconds);
-        DeviceScene dscene = upload_scene(device, host);
-
-        RenderedImage img;
-        Image out;
-        const int spp = o->spp > 0 ? o->spp : source.spp;
-        if (*integrator == "path") {
-            PathTraceOptions pt;
-            pt.spp = spp;
-            pt.seed = o->seed;
-            pt.quiet = o->quiet;
-            img = render_path_traced(device, program, dscene, pt);
-        } else {
-            MltOptions mo = *mlt;
-            mo.target = difference ? MLT_TARGET_DIFFERENCE : MLT_TARGET_LUMINANCE;
-            mo.spp = spp;
-            mo.seed = o->seed;
-            mo.quiet = o->quiet;
-            img = render_mlt_image(device, program, dscene, mo, out.metadata);
-        }
-        if (img.nonfinite_samples > 0)
-            fmt::print(stderr, "warning: {} samples were NaN or infinite and were dropped\n",
-                       img.nonfinite_samples);
-
-        out.width = img.width;
-        out.height = img.height;
-        out.layers.push_back({"", img.mean});
-        out.layers.push_back({"variance", img.variance});
-        out.metadata["mltedit:integrator"] = *integrator;
-        out.metadata["mltedit:spp"] = std::to_string(img.spp);
-        out.metadata["mltedit:seed"] = std::to_string(o->seed);
-        out.metadata["mltedit:maxdepth"] = std::to_string(host.info.max_depth);
-        out.metadata["mltedit:device"] = device.description();
-        out.metadata["mltedit:render_seconds"] = fmt::format("{:.3f}", img.seconds);
-        out.metadata["mltedit:scene"] = source.path;
-        if (!edit->empty()) out.metadata["mltedit:edit"] = *edit;
-        // The hash identifies the scene whose image this is (T for an edited path/pssmlt render),
-        // so that a later re-render can check a --source image against its scene.
-        if (!difference)
-            out.metadata["mltedit:scene_hash"] = fmt::format("{:016x}", scene_hash(host));
-        out.metadata["mltedit:nonfinite_samples"] = std::to_string(img.nonfinite_samples);
-        out.half = o->half;
-        write_exr(exr, out);
-        std::string png = png_path_for(exr);
-        if (difference)
-            write_png_diverging(png, img.mean, img.width, img.height, diverging_scale(img.mean));
-        else
-            write_png_srgb(png, img.mean, img.width, img.height);
-        if (!o->quiet) {
-            double total =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-            fmt::print(stderr,
-                       "wrote {} and {} ({}x{}, {} spp, render {:.2f} s, {:.3f} M paths/s, "
-                       "total {:.2f} s)\n",
-                       exr, png, img.width, img.height, img.spp, img.seconds,
-                       img.paths / img.seconds * 1e-6, total);
-        }
-        return 0;
-    };
+    add_mlt_options(*sub, c->mlt);
+    return [c] { return run_render(*c); };
 }
 
 } // namespace mltedit::cli

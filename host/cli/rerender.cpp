@@ -120,21 +120,55 @@ std::string take_output(const RerenderOutput& r, Image& out) {
     return summary;
 }
 
+// S, the EXR to write (checked before the edit is read, as it names S's Film), and T.
+struct EditedScene {
+    SceneDesc s, t;
+    std::string exr;
+    std::vector<std::string> edited; // the materials T changes
+};
+
+EditedScene load_edit(const RerenderCli& c) {
+    EditedScene e;
+    e.s = load_scene_verbose(c.common);
+    e.exr = output_exr_path(c.common, e.s);
+    e.t = apply_edit(e.s, c.edit, LoadOptions{c.common.lenient});
+    if (!c.common.quiet)
+        for (const std::string& w : e.t.warnings)
+            fmt::print(stderr, "{}\n", w);
+    e.edited = edited_material_names(e.s, e.t);
+    return e;
+}
+
+void add_run_metadata(const RerenderCli& c, double n1, double n2, const EditedScene& e,
+                      const Device& device, Image& out) {
+    auto& md = out.metadata;
+    md["mltedit:method"] = c.method;
+    md["mltedit:variance"] = c.variance;
+    md["mltedit:seed"] = std::to_string(c.common.seed);
+    md["mltedit:split"] = fmt::format("{}:{}", n1, n2);
+    md["mltedit:scene"] = e.s.path;
+    md["mltedit:edit"] = c.edit;
+    md["mltedit:device"] = device.description();
+}
+
+// An edit that changes no material: the source image itself.
+void take_source(const RerenderCli& c, const SourceImage& src, Image& out) {
+    if (!c.common.quiet)
+        fmt::print(stderr, "notice: the edit changes no material: writing the source "
+                           "image (use --no-shortcut to run the pipeline anyway)\n");
+    out.layers.push_back({"", src.rgb});
+    if (!src.variance.empty()) out.layers.push_back({"variance", src.variance});
+    out.metadata["mltedit:shortcut"] = "no material differs";
+}
+
 int run_rerender(const RerenderCli& c) {
     auto t_start = std::chrono::steady_clock::now();
     const CommonOptions& o = c.common;
     const RerenderMethodInfo& method = *find_rerender_method(c.method);
     const auto [n1, n2] = split_of(c, method);
-
-    SceneDesc s = load_scene_verbose(o);
-    std::string exr = output_exr_path(o, s);
-    SceneDesc t = apply_edit(s, c.edit, LoadOptions{o.lenient});
-    if (!o.quiet)
-        for (const std::string& w : t.warnings)
-            fmt::print(stderr, "{}\n", w);
-    std::vector<std::string> edited = edited_material_names(s, t);
+    EditedScene e = load_edit(c);
     SceneOverrides ov = scene_overrides(o);
-    HostScene s_host = prepare_scene(s, nullptr, ov);
+    HostScene s_host = prepare_scene(e.s, nullptr, ov);
 
     Device device(o.device);
     ProgramBuildStats build;
@@ -142,46 +176,33 @@ int run_rerender(const RerenderCli& c) {
     if (!o.quiet)
         fmt::print(stderr, "device: {}\nkernels: {} in {:.2f} s\nedit: {}\n", device.description(),
                    build.cache_hit ? "loaded from cache" : "compiled", build.seconds,
-                   edited.empty() ? "no material changes"
-                                  : fmt::format("changes {}", fmt::join(edited, ", ")));
+                   e.edited.empty() ? "no material changes"
+                                    : fmt::format("changes {}", fmt::join(e.edited, ", ")));
     SourceImage src = obtain_source_image(device, program, s_host, source_request(c));
 
     Image out;
     out.width = src.width;
     out.height = src.height;
-    auto& md = out.metadata;
-    md["mltedit:method"] = c.method;
-    md["mltedit:variance"] = c.variance;
-    md["mltedit:seed"] = std::to_string(o.seed);
-    md["mltedit:split"] = fmt::format("{}:{}", n1, n2);
-    md["mltedit:scene"] = s.path;
-    md["mltedit:edit"] = c.edit;
-    md["mltedit:device"] = device.description();
+    add_run_metadata(c, n1, n2, e, device, out);
     std::string summary;
-    if (edited.empty() && !c.no_shortcut) {
-        if (!o.quiet)
-            fmt::print(stderr, "notice: the edit changes no material: writing the source "
-                               "image (use --no-shortcut to run the pipeline anyway)\n");
-        out.layers.push_back({"", src.rgb});
-        if (!src.variance.empty()) out.layers.push_back({"variance", src.variance});
-        md["mltedit:shortcut"] = "no material differs";
+    if (e.edited.empty() && !c.no_shortcut) {
+        take_source(c, src, out);
     } else {
         HostScene host = method.scenes == MethodScenes::SourceAndTarget
-                             ? prepare_scene(s, &t, ov)
-                             : prepare_scene(t, nullptr, ov);
+                             ? prepare_scene(e.s, &e.t, ov)
+                             : prepare_scene(e.t, nullptr, ov);
         DeviceScene scene = upload_scene(device, host);
-        RerenderOutput r =
-            rerender(device, program, scene, src, rerender_options(c, method, n1, n2));
-        summary = take_output(r, out);
+        summary = take_output(
+            rerender(device, program, scene, src, rerender_options(c, method, n1, n2)), out);
     }
     out.half = o.half;
-    write_exr(exr, out);
-    std::string png = png_path_for(exr);
+    write_exr(e.exr, out);
+    std::string png = png_path_for(e.exr);
     write_png_srgb(png, out.layers[0].rgb, out.width, out.height);
     if (!o.quiet) {
         double total =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-        fmt::print(stderr, "wrote {} and {} ({}x{}, {} {}:{}{}{}, total {:.2f} s)\n", exr, png,
+        fmt::print(stderr, "wrote {} and {} ({}x{}, {} {}:{}{}{}, total {:.2f} s)\n", e.exr, png,
                    out.width, out.height, c.method, n1, n2, summary.empty() ? "" : "; ", summary,
                    total);
     }
