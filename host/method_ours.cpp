@@ -99,18 +99,21 @@ void cv_alone(const RerenderInput& in, const ControlVariate& cv,
     record_blend_paths(out, paths);
 }
 
-// Σ of [CV, reuse, re-render] per pixel, NL-means filtered with the CV estimate as the guide, and
-// the BLUE blend (CV alone where step 2 left a pixel unvisited).
-void blend_three(const RerenderInput& in, const RerenderOptions& o, const ControlVariate& cv,
-                 const Step2Result& s2, RerenderOutput& out) {
-    auto t = StageClock::now();
+// Σ of [CV, reuse, re-render] per pixel, NL-means filtered with the CV estimate as the guide.
+std::vector<float> filtered_sigma(const RerenderInput& in, const RerenderOptions& o,
+                                  const ControlVariate& cv, const Step2Result& s2,
+                                  const RerenderOutput& out) {
     const SourceImage& src = in.source;
-    out.reuse = add(src, s2.mean_d);
-    out.rerender = RgbImage{out.width, out.height, s2.mean_f};
     std::vector<float> sigma = assemble_sigma(src.variance, cv.var_d1, s2.moments);
-    sigma =
-        nlmeans_filter(in.device, in.program, out.cv.rgb, variance_of_sum(src.variance, cv.var_d1),
-                       sigma, kSigmaEntries3, out.width, out.height, o.nlm);
+    return nlmeans_filter(in.device, in.program, out.cv.rgb,
+                          variance_of_sum(src.variance, cv.var_d1), sigma, kSigmaEntries3,
+                          out.width, out.height, o.nlm);
+}
+
+// The BLUE blend of the three (CV alone where step 2 left a pixel unvisited), its weights and its
+// per-channel variance from the unfiltered moments.
+void blend_three(const SourceImage& src, const ControlVariate& cv, const Step2Result& s2,
+                 const std::vector<float>& sigma, RerenderOutput& out) {
     BlendResult b =
         blend_images(out.cv.rgb, out.reuse.rgb, out.rerender.rgb, sigma, s2.has_samples);
     out.final_rgb = RgbImage{out.width, out.height, b.rgb};
@@ -118,7 +121,6 @@ void blend_three(const RerenderInput& in, const RerenderOptions& o, const Contro
     out.variance = RgbImage{out.width, out.height,
                             blend_variance(b.weights, src.variance, cv.var_d1, s2.moments)};
     record_blend_paths(out, b.path_counts);
-    out.seconds["blend"] = seconds_since(t);
 }
 
 } // namespace
@@ -126,7 +128,7 @@ void blend_three(const RerenderInput& in, const RerenderOptions& o, const Contro
 RerenderOutput rerender_ours(const RerenderInput& in, const RerenderOptions& o) {
     if (!(o.n1 > 0)) throw std::invalid_argument("--method ours needs N1 > 0: step 2 needs D~");
     RerenderOutput out = start_output(in);
-    ControlVariate cv = control_variate(in, o, out);
+    ControlVariate cv = control_variate(in, o, out); // F^CV = H_M + <D>_N1
     // Q's pixel factor from D~; where nothing differs anywhere step 1 looked (b1 = 0), Q = Q0.
     const std::vector<float> importance = cv.any_difference
                                               ? step2_importance(out.difference, in.source)
@@ -136,7 +138,12 @@ RerenderOutput rerender_ours(const RerenderInput& in, const RerenderOptions& o) 
         return out;
     }
     Step2Result s2 = run_step2_chain(in, o, importance, o.n2, "step 2", out);
-    blend_three(in, o, cv, s2, out);
+    out.reuse = add(in.source, s2.mean_d);                     // F^reu = H_M + <D>_N2
+    out.rerender = RgbImage{out.width, out.height, s2.mean_f}; // F^ren = <F>_N2
+    auto t = StageClock::now();
+    std::vector<float> sigma = filtered_sigma(in, o, cv, s2, out);
+    blend_three(in.source, cv, s2, sigma, out);
+    out.seconds["blend"] = seconds_since(t);
     return out;
 }
 
