@@ -20,38 +20,93 @@ find_package(Threads REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED) # Debian's libstb-dev ships the implementations
 
+# ------------------------------------------------------------------------------------- layers
+# The code is layered, and data flows one way (README, "Architecture"):
+#   kernels  <  meshio  <  host/util, host/cl  <  host/upload  <  host/render  <  host/rerender
+#   <  host/cli
+# Every include is spelled from the repository root ("host/cl/device.h"). A layer compiles against
+# a view of the tree (build/layers/<layer>/) that links in only itself and the layers below it,
+# so including a higher layer's header fails to compile instead of quietly adding an arrow.
+function(mltedit_layer_view view)
+  set(dir ${CMAKE_BINARY_DIR}/layers/${view})
+  foreach(folder ${ARGN})
+    get_filename_component(parent ${dir}/${folder} DIRECTORY)
+    file(MAKE_DIRECTORY ${parent})
+    if(NOT EXISTS ${dir}/${folder})
+      file(CREATE_LINK ${CMAKE_SOURCE_DIR}/${folder} ${dir}/${folder} SYMBOLIC)
+    endif()
+  endforeach()
+endfunction()
+set(LAYERS_KERNELS kernels)
+set(LAYERS_MESHIO ${LAYERS_KERNELS} meshio)
+set(LAYERS_CL ${LAYERS_KERNELS} host/util host/cl)
+set(LAYERS_UPLOAD ${LAYERS_MESHIO} host/util host/cl host/upload)
+set(LAYERS_RENDER ${LAYERS_UPLOAD} host/render)
+set(LAYERS_RERENDER ${LAYERS_RENDER} host/rerender)
+set(LAYERS_CLI ${LAYERS_RERENDER} host/cli)
+foreach(view KERNELS MESHIO CL UPLOAD RENDER RERENDER CLI)
+  string(TOLOWER ${view} name)
+  mltedit_layer_view(${name} ${LAYERS_${view}})
+endforeach()
+
+# A static library of one layer: its sources, its view, and its allowed dependencies.
+function(mltedit_layer target view)
+  cmake_parse_arguments(L "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_library(${target} STATIC ${L_SOURCES})
+  target_include_directories(${target} PUBLIC ${CMAKE_BINARY_DIR}/layers/${view})
+  target_link_libraries(${target} PUBLIC ${L_DEPENDS})
+endfunction()
+
+# OpenCL C 1.2 headers shared with the host (STYLE.md §1-2): header-only, they include only
+# kernels/.
+add_library(mltedit_kernels INTERFACE)
+target_include_directories(mltedit_kernels INTERFACE ${CMAKE_BINARY_DIR}/layers/kernels)
+
 # ------------------------------------------------------------------ kernels embedded at build time
-# Every kernels/*.cl and kernels/shared/*.h becomes a string in the binary (STYLE.md §3); the
+# Every kernels/*.cl and kernels/shared/**/*.h becomes a string in the binary (STYLE.md §3); the
 # generated file lives in the build tree only. MLTEDIT_KERNEL_DIR overrides them at run time.
-file(GLOB MLTEDIT_KERNEL_FILES CONFIGURE_DEPENDS
-     ${CMAKE_SOURCE_DIR}/kernels/*.cl ${CMAKE_SOURCE_DIR}/kernels/shared/*.h)
+file(GLOB MLTEDIT_KERNEL_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cl)
+file(GLOB_RECURSE MLTEDIT_KERNEL_HEADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/shared/*.h)
 set(MLTEDIT_KERNEL_CPP ${CMAKE_BINARY_DIR}/generated/kernel_sources.cpp)
 add_custom_command(
   OUTPUT ${MLTEDIT_KERNEL_CPP}
   COMMAND ${CMAKE_COMMAND} -DKERNEL_DIR=${CMAKE_SOURCE_DIR}/kernels -DOUTPUT=${MLTEDIT_KERNEL_CPP}
           -P ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
-  DEPENDS ${MLTEDIT_KERNEL_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
+  DEPENDS ${MLTEDIT_KERNEL_FILES} ${MLTEDIT_KERNEL_HEADERS}
+          ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
   COMMENT "Embedding OpenCL kernels")
 
-# ---------------------------------------------------------------------------------------- meshio
+# ------------------------------------------------------------------------------------- meshio
+# pbrt scenes, meshes (OpenMesh) and images (OpenEXR, PNG): no OpenCL.
 file(GLOB MESHIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/meshio/*.cpp)
-add_library(mltedit_meshio STATIC ${MESHIO_SOURCES})
-target_include_directories(mltedit_meshio PUBLIC ${CMAKE_SOURCE_DIR} ${STB_INCLUDE_DIR})
-target_link_libraries(mltedit_meshio PUBLIC OpenMeshCore OpenEXR::OpenEXR fmt::fmt ${STB_LIBRARY})
+mltedit_layer(mltedit_meshio meshio SOURCES ${MESHIO_SOURCES}
+              DEPENDS mltedit_kernels OpenMeshCore OpenEXR::OpenEXR fmt::fmt ${STB_LIBRARY})
+target_include_directories(mltedit_meshio PUBLIC ${STB_INCLUDE_DIR})
 target_compile_definitions(mltedit_meshio PUBLIC _USE_MATH_DEFINES)
 
-# ------------------------------------------------------------------------------------------- host
-file(GLOB HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/*.cpp)
-list(REMOVE_ITEM HOST_SOURCES ${CMAKE_SOURCE_DIR}/host/main.cpp)
-add_library(mltedit_core STATIC ${HOST_SOURCES} ${MLTEDIT_KERNEL_CPP})
-target_include_directories(mltedit_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_compile_definitions(mltedit_core PUBLIC CL_HPP_TARGET_OPENCL_VERSION=120
+# ---------------------------------------------------------------------------------------- host
+# util: hashing, progress; cl: devices, programs, kernel arguments (and the embedded sources).
+file(GLOB HOST_UTIL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/util/*.cpp)
+file(GLOB HOST_CL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/cl/*.cpp)
+mltedit_layer(mltedit_cl cl SOURCES ${HOST_UTIL_SOURCES} ${HOST_CL_SOURCES} ${MLTEDIT_KERNEL_CPP}
+              DEPENDS mltedit_kernels OpenCL::OpenCL fmt::fmt Threads::Threads)
+target_compile_definitions(mltedit_cl PUBLIC CL_HPP_TARGET_OPENCL_VERSION=120
                            CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS)
-target_link_libraries(mltedit_core PUBLIC mltedit_meshio OpenCL::OpenCL fmt::fmt Threads::Threads)
-
+# upload: a SceneDesc becomes geometry, BVH, light and material tables, then device buffers.
+file(GLOB HOST_UPLOAD_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/upload/*.cpp)
+mltedit_layer(mltedit_upload upload SOURCES ${HOST_UPLOAD_SOURCES}
+              DEPENDS mltedit_meshio mltedit_cl)
+# render: the integrators' drivers (path tracing, Markov chains, RJN16 sampling) and their films.
+file(GLOB HOST_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/render/*.cpp)
+mltedit_layer(mltedit_render render SOURCES ${HOST_RENDER_SOURCES} DEPENDS mltedit_upload)
+# rerender: the methods, their estimators, NL-means and the blend.
+file(GLOB HOST_RERENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/rerender/*.cpp)
+mltedit_layer(mltedit_rerender rerender SOURCES ${HOST_RERENDER_SOURCES} DEPENDS mltedit_render)
+# cli: one file per command.
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/cli/*.cpp)
 add_executable(mltedit ${CMAKE_SOURCE_DIR}/host/main.cpp ${CLI_SOURCES})
-target_link_libraries(mltedit PRIVATE mltedit_core CLI11::CLI11)
+target_include_directories(mltedit PRIVATE ${CMAKE_BINARY_DIR}/layers/cli)
+target_link_libraries(mltedit PRIVATE mltedit_rerender CLI11::CLI11)
 
 # ------------------------------------------------------------------------------------------ tests
 # One executable per tests/test_*.cpp, so a test file is built and run on its own.
@@ -68,8 +123,10 @@ file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)
 file(GLOB TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/support/*.cpp)
 list(REMOVE_ITEM TEST_SUPPORT ${CMAKE_SOURCE_DIR}/tests/support/catch_main.cpp)
 add_library(mltedit_test_support STATIC ${TEST_SUPPORT})
-target_link_libraries(mltedit_test_support PUBLIC mltedit_core Catch2::Catch2)
-target_include_directories(mltedit_test_support PUBLIC ${CMAKE_SOURCE_DIR}/tests/support)
+target_link_libraries(mltedit_test_support PUBLIC mltedit_rerender Catch2::Catch2)
+# Tests may include every layer, and tests/support.
+mltedit_layer_view(tests ${LAYERS_RERENDER} tests/support)
+target_include_directories(mltedit_test_support PUBLIC ${CMAKE_BINARY_DIR}/layers/tests)
 target_compile_definitions(mltedit_test_support PUBLIC
   MLTEDIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   MLTEDIT_SHARED_SCENES="${CMAKE_SOURCE_DIR}/../shared/scenes"
@@ -94,7 +151,7 @@ if(CLANG_EXECUTABLE)
     get_filename_component(name ${cl} NAME_WE)
     add_test(NAME clang_cl_${name}
              COMMAND ${CLANG_EXECUTABLE} -x cl -cl-std=CL1.2 -Xclang -finclude-default-header
-                     -fsyntax-only -Wall -Wextra -Werror -I${CMAKE_SOURCE_DIR}/kernels ${cl})
+                     -fsyntax-only -Wall -Wextra -Werror -I${CMAKE_BINARY_DIR}/layers/kernels ${cl})
   endforeach()
 else()
   message(WARNING "clang not found: the OpenCL front-end warning tests are skipped")
@@ -105,5 +162,5 @@ file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
 foreach(src ${BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(bench_${name} ${src})
-  target_link_libraries(bench_${name} PRIVATE mltedit_core)
+  target_link_libraries(bench_${name} PRIVATE mltedit_rerender)
 endforeach()

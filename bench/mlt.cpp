@@ -18,11 +18,11 @@
 // Every run is preceded by an untimed warm-up with the same launch sizes (one mutation per
 // chain, one sample per pixel), so PoCL's per-size kernel specialisation is not timed; the best of
 // --repeat timed runs is reported. peak_rss_mib is the process's peak so far (getrusage).
-#include "host/device.h"
-#include "host/kernel_program.h"
-#include "host/path_tracer.h"
-#include "host/pssmlt.h"
-#include "host/scene_setup.h"
+#include "host/cl/device.h"
+#include "host/cl/kernel_program.h"
+#include "host/render/path_tracer.h"
+#include "host/render/pssmlt.h"
+#include "host/upload/scene_setup.h"
 #include "meshio/edit.h"
 #include "meshio/scene_desc.h"
 

@@ -6,10 +6,10 @@
 //
 // Prints one line of key=value figures with the device and thread count, for bench/README.md's
 // table (bench/run_throughput.py runs the standard cases).
-#include "host/device.h"
-#include "host/kernel_program.h"
-#include "host/path_tracer.h"
-#include "host/scene_setup.h"
+#include "host/cl/device.h"
+#include "host/cl/kernel_program.h"
+#include "host/render/path_tracer.h"
+#include "host/upload/scene_setup.h"
 #include "meshio/scene_desc.h"
 
 #include <CLI/CLI.hpp>

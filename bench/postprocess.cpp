@@ -1,17 +1,17 @@
 // bench_postprocess: throughput of the re-render's last stages on one OpenCL device: the NL-means
 // filter of the 3x3 covariance images (kernels/nlmeans.cl, 6 entries per pixel, the default
-// 7x7 window and 3x3 patch) and the host blend (assemble Σ, Cholesky, weights: host/blend.h), in
-// pixels per second, on synthetic images of the given size (their content does not change the
-// work: every pixel runs the same window and the same 3x3 solve).
+// 7x7 window and 3x3 patch) and the host blend (assemble Σ, Cholesky, weights:
+// host/rerender/blend.h), in pixels per second, on synthetic images of the given size (their
+// content does not change the work: every pixel runs the same window and the same 3x3 solve).
 //
 //   build/bench_postprocess [--resolution WxH] [--device D] [--repeat R]
 //
 // Prints one line of key=value figures with the device and thread count.
-#include "host/blend.h"
-#include "host/estimators.h"
-#include "host/device.h"
-#include "host/kernel_program.h"
-#include "host/nlmeans.h"
+#include "host/rerender/blend.h"
+#include "host/render/estimators.h"
+#include "host/cl/device.h"
+#include "host/cl/kernel_program.h"
+#include "host/rerender/nlmeans.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>

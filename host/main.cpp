@@ -1,6 +1,6 @@
 // mltedit: re-render a pbrt scene after a material edit (see README.md).
 #include "host/cli/commands.h"
-#include "host/device.h"
+#include "host/cl/device.h"
 #include "meshio/image_io.h"
 #include "meshio/scene_desc.h"
 

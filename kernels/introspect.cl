@@ -1,7 +1,7 @@
 // introspect.cl: reports the device's view of the shared structs, so a test can check that host
 // and device agree on every layout (STYLE.md §1).
-#include "shared/texture.h"
-#include "shared/types.h"
+#include "kernels/shared/bsdf/texture.h"
+#include "kernels/shared/core/types.h"
 
 #define MLT_STRUCT_SIZE_(name, size) out[i++] = (uint)sizeof(name);
 

@@ -1,6 +1,6 @@
 // nlmeans.cl: the NL-means filter of the blend's covariance images (ALGORITHM.md §5, "NL-means").
 // One work-item per pixel; no barriers, no local memory; the loops run in a fixed order, so the
-// result is a pure function of the inputs and the device. Run by host/nlmeans.cpp.
+// result is a pure function of the inputs and the device. Run by host/rerender/nlmeans.cpp.
 //
 //   nlm_filter  out_p = Σ_q w(p,q) in_q / Σ_q w(p,q) for every entry of an N-entry image, with
 //               weights w(p,q) from a guide image u (rgb) and its per-pixel variance V (rgb).
@@ -16,7 +16,7 @@
 // is at least 1. The same non-negative weights multiply
 // every entry, so an image of PSD matrices (6 unique entries of a 3x3 Σ) filters to convex
 // combinations of them: PSD again.
-#include "shared/types.h"
+#include "kernels/shared/core/types.h"
 
 MLT_FN int nlm_clamp_index(int x, int n) {
     return x < 0 ? 0 : (x >= n ? n - 1 : x);

@@ -5,7 +5,7 @@
 // the pixel plus (u0, u1), its path comes from trace_path with one scene. The pass's mean and sum
 // of squared deviations are merged into the image by Chan et al.'s pairwise update, so the output
 // holds the per-pixel mean and M2 (the host turns M2 into the variance of the mean).
-#include "shared/path_sampler.h"
+#include "kernels/shared/integrator/path_sampler.h"
 
 __kernel void render_pt(MLT_SCENE_KERNEL_ARGS, PtPass pass, __global float4* mean,
                         __global float4* m2, __global uint* nonfinite, __global uint* ray_count) {

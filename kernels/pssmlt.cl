@@ -1,11 +1,11 @@
 // pssmlt.cl: Kelemen-style Metropolis chains in primary sample space, one chain per work-item,
 // single-scene (state u) or two-scene (state (u, r)), ALGORITHM.md §3. No barriers, no local
-// memory: chains are independent. Three kernels, run by host/pssmlt.cpp:
+// memory: chains are independent. Three kernels, run by host/render/pssmlt.cpp:
 //   mlt_bootstrap  I of bootstrap sample i of batch k (u and r from the stream (seed, k, i))
 //   mlt_init       chain c starts at the bootstrap sample the host drew for it, replayed exactly
 //   mlt_step       `mutations` Metropolis steps per chain, splatting expected values and
 //                  counting the states each pixel holds (visits)
-#include "shared/mlt_chain.h"
+#include "kernels/shared/integrator/mlt_chain.h"
 
 MLT_FN uint mlt_random_scene(float u) {
     return u < 0.5f ? 0u : 1u;

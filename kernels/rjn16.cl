@@ -4,7 +4,7 @@
 // F = c^f_T and D = c^f_T - c^h_S, their sums of squared deviations and their co-moment (Welford,
 // merged across passes by Chan et al.'s update), from which the host forms reuse = H_M + mean(D),
 // re-render = mean(F) and the per-sample covariances s^2_D / N, s^2_F / N, s_DF / N.
-#include "shared/path_sampler.h"
+#include "kernels/shared/integrator/path_sampler.h"
 
 __kernel void render_rjn16(MLT_SCENE_KERNEL_ARGS, PtPass pass, __global float4* mean_d,
                            __global float4* mean_f, __global float4* m2_d, __global float4* m2_f,

@@ -1,8 +1,8 @@
 // color_param.cpp: colour-valued parameters (see color_param.h).
-#include "color_param.h"
+#include "meshio/color_param.h"
 
-#include "named_spectra.h"
-#include "spectrum_rgb.h"
+#include "meshio/named_spectra.h"
+#include "meshio/spectrum_rgb.h"
 
 #include <fmt/format.h>
 

@@ -5,7 +5,7 @@
 // become an RGB triple here (spectrum_rgb.h explains the reductions).
 #pragma once
 
-#include "params.h"
+#include "meshio/params.h"
 
 namespace mltedit {
 

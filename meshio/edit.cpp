@@ -4,12 +4,12 @@
 // block with redefinitions allowed: MakeNamedMaterial then replaces a material at its index and
 // Texture adds to (or replaces in) S's texture table. What the parser would accept but an edit
 // file must not hold is refused beforehand by check_edit_file (edit_scan.h).
-#include "edit.h"
+#include "meshio/edit.h"
 
-#include "../kernels/shared/texture.h"
-#include "edit_scan.h"
-#include "parser.h"
-#include "scene_match.h"
+#include "kernels/shared/bsdf/texture.h"
+#include "meshio/edit_scan.h"
+#include "meshio/parser.h"
+#include "meshio/scene_match.h"
 
 #include <cstring>
 #include <stdexcept>

@@ -14,7 +14,7 @@
 // Edits of bump, normal or displacement maps change the geometry and are refused (§2).
 #pragma once
 
-#include "scene_desc.h"
+#include "meshio/scene_desc.h"
 
 #include <string>
 #include <vector>

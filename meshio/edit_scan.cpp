@@ -1,5 +1,5 @@
 // edit_scan.cpp: token-level checks of edit files (see edit_scan.h).
-#include "edit_scan.h"
+#include "meshio/edit_scan.h"
 
 #include <filesystem>
 #include <fstream>

@@ -7,7 +7,7 @@
 // then reads the same text again and does the type and range checks of every parameter.
 #pragma once
 
-#include "params.h"
+#include "meshio/params.h"
 
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 // instances.cpp: pbrt-v4 object instancing (ObjectBegin/End, ObjectInstance), flattened into
 // world-space copies of the object's shapes when the world ends.
-#include "parser.h"
+#include "meshio/parser.h"
 
 #include <fmt/format.h>
 

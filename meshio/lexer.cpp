@@ -1,5 +1,5 @@
 // lexer.cpp: tokenizer for pbrt scene files (see lexer.h).
-#include "lexer.h"
+#include "meshio/lexer.h"
 
 #include <cerrno>
 #include <cfloat>

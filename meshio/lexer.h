@@ -6,7 +6,7 @@
 // (Include), so every token knows which file it came from.
 #pragma once
 
-#include "scene_desc.h"
+#include "meshio/scene_desc.h"
 
 #include <string>
 

@@ -17,12 +17,12 @@
 // The spot light is pbrt-v4's SpotLight: intensity I * smoothstep(cos theta, cos(coneangle),
 // cos(coneangle - conedelta)) at angle theta from the axis. goniometric and projection lights
 // need image data mltedit does not model: they are errors.
-#include "color_param.h"
-#include "envmap.h"
-#include "parser.h"
+#include "meshio/color_param.h"
+#include "meshio/envmap_image.h"
+#include "meshio/parser.h"
 
-#include "../kernels/shared/envmap.h"
-#include "../kernels/shared/vecmath.h"
+#include "kernels/shared/light/envmap_sampling.h"
+#include "kernels/shared/core/vecmath.h"
 
 #include <fmt/format.h>
 

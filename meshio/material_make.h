@@ -8,8 +8,8 @@
 // Roughness arrives as GGX alpha (remapped already) and colours as linear RGB.
 #pragma once
 
-#include "../kernels/shared/fresnel.h"
-#include "../kernels/shared/types.h"
+#include "kernels/shared/bsdf/fresnel.h"
+#include "kernels/shared/core/types.h"
 
 namespace mltedit {
 

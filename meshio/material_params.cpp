@@ -1,9 +1,9 @@
 // material_params.cpp: the parameter readers of the material types (see material_params.h).
-#include "material_params.h"
+#include "meshio/material_params.h"
 
-#include "color_param.h"
-#include "named_spectra.h"
-#include "spectrum_rgb.h"
+#include "meshio/color_param.h"
+#include "meshio/named_spectra.h"
+#include "meshio/spectrum_rgb.h"
 
 #include <fmt/format.h>
 

@@ -4,8 +4,8 @@
 // reader marks what it reads as used and throws SceneError at the parameter's location.
 #pragma once
 
-#include "color_param.h"
-#include "scene_desc.h"
+#include "meshio/color_param.h"
+#include "meshio/scene_desc.h"
 
 #include <string>
 #include <vector>

@@ -1,12 +1,12 @@
 // materials.cpp: Material, MakeNamedMaterial and NamedMaterial (see materials.h). One function per
 // pbrt material type reads its parameters (material_params.h) and builds the Material with the
 // constructors of material_make.h.
-#include "materials.h"
+#include "meshio/materials.h"
 
-#include "../kernels/shared/bsdf_mix.h"
-#include "material_make.h"
-#include "material_params.h"
-#include "named_spectra.h"
+#include "kernels/shared/bsdf/bsdf_mix.h"
+#include "meshio/material_make.h"
+#include "meshio/material_params.h"
+#include "meshio/named_spectra.h"
 
 #include <fmt/format.h>
 

@@ -38,14 +38,14 @@
 // over the surface (imagemap, checkerboard, ...) are accepted by the reflectance of diffuse,
 // coateddiffuse, plastic and substrate (Kd) and mirror (Kr), and by roughness / uroughness /
 // vroughness of conductor, dielectric, coateddiffuse and substrate (plastic: roughness); they
-// become Material.tex_* and are evaluated per hit (kernels/shared/texture.h). Elsewhere they are
-// refused with the parameter's location. The Materials come from the constructors of
+// become Material.tex_* and are evaluated per hit (kernels/shared/bsdf/texture.h). Elsewhere they
+// are refused with the parameter's location. The Materials come from the constructors of
 // material_make.h, so pad lanes and unused fields are 0 and equal definitions compare equal
 // bytewise.
 #pragma once
 
-#include "material_make.h"
-#include "parser.h"
+#include "meshio/material_make.h"
+#include "meshio/parser.h"
 
 #include <string>
 #include <vector>

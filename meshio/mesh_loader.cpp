@@ -1,5 +1,5 @@
 // mesh_loader.cpp: PLY and OBJ through OpenMesh's readers into a polygon soup (see mesh_loader.h).
-#include "mesh_loader.h"
+#include "meshio/mesh_loader.h"
 
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/MeshIO.hh>

@@ -6,7 +6,7 @@
 // The result is in the file's own coordinates; the parser applies the scene transform.
 #pragma once
 
-#include "scene_desc.h"
+#include "meshio/scene_desc.h"
 
 #include <string>
 #include <vector>

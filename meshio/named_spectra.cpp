@@ -8,7 +8,7 @@
 //
 // Glass values: the catalogue index n_d (587.6 nm) of each Schott glass behind pbrt-v4's names
 // (its glass-F5, -F10 and -F11 are the dense flints SF5, SF10 and SF11).
-#include "named_spectra.h"
+#include "meshio/named_spectra.h"
 
 namespace mltedit {
 

@@ -5,7 +5,7 @@
 // glasses by their refractive index at the sodium d line (587.6 nm), as one grey constant.
 #pragma once
 
-#include "../kernels/shared/compat.h"
+#include "kernels/shared/core/compat.h"
 
 #include <string>
 

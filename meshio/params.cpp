@@ -1,5 +1,5 @@
 // params.cpp: reading and checking pbrt parameter lists (see params.h).
-#include "params.h"
+#include "meshio/params.h"
 
 #include <fmt/format.h>
 

@@ -7,7 +7,7 @@
 // pbrt's warning "parameter X of Y is not used".
 #pragma once
 
-#include "lexer.h"
+#include "meshio/lexer.h"
 
 #include <cstdint>
 #include <string>

@@ -3,7 +3,7 @@
 // Shapes, lights, materials, object instancing and the render options have their own files
 // (shapes.cpp, lights.cpp, materials.cpp, instances.cpp, render_options.cpp); this one holds the
 // directive loop and everything that shapes the graphics state.
-#include "parser.h"
+#include "meshio/parser.h"
 
 #include <fmt/format.h>
 

@@ -19,9 +19,9 @@
 // 190 bytes per instanced triangle, loading and BVH included (1.5 s).
 #pragma once
 
-#include "lexer.h"
-#include "params.h"
-#include "transform.h"
+#include "meshio/lexer.h"
+#include "meshio/params.h"
+#include "meshio/transform.h"
 
 #include <map>
 #include <string>

@@ -1,7 +1,7 @@
 // png_io.cpp: 8-bit PNG previews (sRGB and a diverging map for signed images) via stb.
 #include "meshio/image_io.h"
 
-#include "kernels/shared/vecmath.h"
+#include "kernels/shared/core/vecmath.h"
 #include "meshio/atomic_file.h"
 
 #include <stb_image_write.h>

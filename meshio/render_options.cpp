@@ -1,6 +1,6 @@
 // render_options.cpp: the directives before WorldBegin that set up the render: Camera, and
 // Film, Sampler, Integrator and the other options with their pbrt defaults.
-#include "parser.h"
+#include "meshio/parser.h"
 
 #include <fmt/format.h>
 

@@ -1,7 +1,7 @@
 // scene_desc.cpp: SourceLoc, SceneError and the load_scene entry points (scene_desc.h).
-#include "scene_desc.h"
+#include "meshio/scene_desc.h"
 
-#include "parser.h"
+#include "meshio/parser.h"
 
 namespace mltedit {
 

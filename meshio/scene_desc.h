@@ -6,7 +6,7 @@
 // definition differs in T).
 #pragma once
 
-#include "../kernels/shared/types.h"
+#include "kernels/shared/core/types.h"
 
 #include <map>
 #include <memory>
@@ -66,7 +66,7 @@ struct AreaLightDesc {
 // The image of LightSource "infinite" "string filename": linear RGB (PNGs decoded from sRGB),
 // clamped to >= 0, row-major from the top-left. pbrt-v4 maps a square image with its equal-area
 // octahedral mapping; pbrt-v3's lat-long images (phi = 2 pi u, theta = pi v from +z) are the
-// other kind (meshio/envmap.h decides which).
+// other kind (meshio/envmap_image.h decides which).
 struct EnvironmentMap {
     enum Mapping { EqualArea, LatLong } mapping = EqualArea;
     int width = 0, height = 0;

@@ -4,7 +4,7 @@
 // Floats are compared exactly. Both files went through the same parser, so equal text gives
 // equal floats; and since the renderer traces S's geometry for T as well, a tolerance would
 // only hide a geometry edit that mltedit cannot render.
-#include "scene_match.h"
+#include "meshio/scene_match.h"
 
 #include <fmt/format.h>
 

@@ -5,7 +5,7 @@
 // only in their material tables (types.h: S and T share indices).
 #pragma once
 
-#include "scene_desc.h"
+#include "meshio/scene_desc.h"
 
 namespace mltedit {
 

@@ -26,9 +26,9 @@
 // transform, which differs from a triangle mesh's rule under a reflection; the tessellation
 // reproduces pbrt-v4's orientation. Bilinear patches become two triangles each, (p00, p10, p11)
 // and (p00, p11, p01), oriented as pbrt-v4's patch normal cross(dp/du, dp/dv).
-#include "material_make.h"
-#include "mesh_loader.h"
-#include "parser.h"
+#include "meshio/material_make.h"
+#include "meshio/mesh_loader.h"
+#include "meshio/parser.h"
 
 #include <fmt/format.h>
 

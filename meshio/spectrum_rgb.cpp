@@ -1,5 +1,5 @@
 // spectrum_rgb.cpp: spectrum to linear sRGB (see spectrum_rgb.h).
-#include "spectrum_rgb.h"
+#include "meshio/spectrum_rgb.h"
 
 #include <cmath>
 #include <functional>

@@ -9,7 +9,7 @@
 //     the constant spectrum 1, so a constant spectrum c maps to the grey (c, c, c).
 #pragma once
 
-#include "../kernels/shared/compat.h"
+#include "kernels/shared/core/compat.h"
 
 #include <vector>
 

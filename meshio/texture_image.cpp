@@ -1,7 +1,7 @@
 // texture_image.cpp: imagemap images (texture_image.h).
-#include "texture_image.h"
+#include "meshio/texture_image.h"
 
-#include "image_io.h"
+#include "meshio/image_io.h"
 
 #include <stb_image.h>
 

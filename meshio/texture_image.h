@@ -7,7 +7,7 @@
 // Negative and non-finite values become 0.
 #pragma once
 
-#include "scene_desc.h"
+#include "meshio/scene_desc.h"
 
 #include <memory>
 #include <string>

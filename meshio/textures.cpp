@@ -15,10 +15,10 @@
 // A texture built only from constants (a scale or mix of values) folds into a constant, so that
 // every material parameter accepts it; other textures are accepted by the parameters that
 // materials.h names as textured.
-#include "../kernels/shared/texture.h"
-#include "color_param.h"
-#include "parser.h"
-#include "texture_image.h"
+#include "kernels/shared/bsdf/texture.h"
+#include "meshio/color_param.h"
+#include "meshio/parser.h"
+#include "meshio/texture_image.h"
 
 #include <fmt/format.h>
 

@@ -1,5 +1,5 @@
 // transform.cpp: 4x4 matrix math (see transform.h).
-#include "transform.h"
+#include "meshio/transform.h"
 
 #include <cmath>
 #include <utility>

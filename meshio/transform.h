@@ -6,7 +6,7 @@
 // Transform of scene_desc.h only when it hands a camera over.
 #pragma once
 
-#include "scene_desc.h"
+#include "meshio/scene_desc.h"
 
 namespace mltedit {
 

@@ -1,9 +1,9 @@
-// The blend of host/blend.h (ALGORITHM.md §5): BLUE weights on hand-worked and random Σ, every
-// fallback path, Σ assembled from batch and per-sample moments, and a Monte Carlo check that the
-// blend of unbiased correlated estimates is unbiased with the predicted variance wᵀΣw.
-#include "host/blend.h"
-#include "host/estimators.h"
-#include "stats.h"
+// The blend of host/rerender/blend.h (ALGORITHM.md §5): BLUE weights on hand-worked and random Σ,
+// every fallback path, Σ assembled from batch and per-sample moments, and a Monte Carlo check that
+// the blend of unbiased correlated estimates is unbiased with the predicted variance wᵀΣw.
+#include "host/rerender/blend.h"
+#include "host/render/estimators.h"
+#include "tests/support/stats.h"
 
 #include <catch2/catch.hpp>
 

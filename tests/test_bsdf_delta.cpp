@@ -5,7 +5,7 @@
 // sign flips), refraction against Snell's law; weights against the Fresnel equations, which are
 // themselves checked against closed forms. Cross-material matching goes through bsdf_eval with
 // the lobe identity only, never a direction tolerance.
-#include "support/bsdf_cases.h"
+#include "tests/support/bsdf_cases.h"
 
 #include <catch2/catch.hpp>
 

@@ -5,7 +5,7 @@
 // and random ones. A sample's weight f |cos theta_i| / pdf must be finite (what the path sampler
 // multiplies the throughput by); evaluation at random and at mirror directions must give finite
 // f and a finite, non-negative pdf.
-#include "support/bsdf_cases.h"
+#include "tests/support/bsdf_cases.h"
 
 #include <catch2/catch.hpp>
 

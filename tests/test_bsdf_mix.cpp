@@ -1,10 +1,10 @@
-// test_bsdf_mix.cpp: pbrt-v4's "mix" as resolved per hit (kernels/shared/bsdf_mix.h): the
+// test_bsdf_mix.cpp: pbrt-v4's "mix" as resolved per hit (kernels/shared/bsdf/bsdf_mix.h): the
 // hashed choice picks the second material with probability `amount`, is a pure function of
 // (material, hit point, wo), and nested mixes multiply their probabilities.
-#include "support/bsdf_cases.h"
-#include "support/stats.h"
+#include "tests/support/bsdf_cases.h"
+#include "tests/support/stats.h"
 
-#include "kernels/shared/bsdf_mix.h"
+#include "kernels/shared/bsdf/bsdf_mix.h"
 
 #include <catch2/catch.hpp>
 

@@ -6,9 +6,9 @@
 // Each chi-square case draws 10^6 samples; the cases of one TEST_CASE form a family tested at
 // significance 0.01 with Šidák's correction. The wrong-pdf cases show that the test has the power
 // to reject the kind of mistakes it is meant to catch.
-#include "support/bsdf_cases.h"
-#include "support/sphere_chi2.h"
-#include "support/stats.h"
+#include "tests/support/bsdf_cases.h"
+#include "tests/support/sphere_chi2.h"
+#include "tests/support/stats.h"
 
 #include <catch2/catch.hpp>
 

@@ -3,8 +3,8 @@
 // The brute-force reference loops over every primitive with the very intersection functions the
 // traversal uses, so any difference is the BVH's fault: a box that rejected a hit, a wrong order,
 // a lost primitive.
-#include "host/bvh.h"
-#include "host/geometry.h"
+#include "host/upload/bvh.h"
+#include "host/upload/geometry.h"
 
 #include <catch2/catch.hpp>
 

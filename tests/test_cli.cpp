@@ -1,7 +1,7 @@
 // The command line: bad input gets a clear error naming file, line and what was expected, and
 // never leaves an output file behind; devices and diff work.
 #include "meshio/image_io.h"
-#include "run_cli.h"
+#include "tests/support/run_cli.h"
 
 #include <catch2/catch.hpp>
 

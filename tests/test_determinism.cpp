@@ -1,7 +1,7 @@
 // Determinism (DEVELOPERS.md): the same scene, seed and device give bit-identical EXR data, run
 // after run and whatever PoCL's thread count; a different seed gives different data.
 #include "meshio/image_io.h"
-#include "run_cli.h"
+#include "tests/support/run_cli.h"
 
 #include <catch2/catch.hpp>
 

@@ -1,6 +1,6 @@
 // test_edit.cpp: edit files and second scene files turning scene S into scene T (meshio/edit.h).
 #include "meshio/edit.h"
-#include "support/scene_text.h"
+#include "tests/support/scene_text.h"
 
 #include <cmath>
 #include <cstring>

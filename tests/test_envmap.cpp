@@ -1,13 +1,13 @@
 // test_envmap.cpp: environment maps - the equal-area mapping, loading EXR and PNG maps, and the
-// luminance-proportional sampling of kernels/shared/envmap.h: its pdf integrates to one over the
-// sphere, its samples follow the pdf (chi-square), and sampling and lookup agree.
-#include "host/envmap.h"
-#include "kernels/shared/envmap.h"
-#include "kernels/shared/vecmath.h"
-#include "meshio/envmap.h"
+// luminance-proportional sampling of kernels/shared/light/envmap_sampling.h: its pdf integrates to
+// one over the sphere, its samples follow the pdf (chi-square), and sampling and lookup agree.
+#include "host/upload/envmap_distribution.h"
+#include "kernels/shared/light/envmap_sampling.h"
+#include "kernels/shared/core/vecmath.h"
+#include "meshio/envmap_image.h"
 #include "meshio/image_io.h"
-#include "support/scene_text.h"
-#include "support/sphere_chi2.h"
+#include "tests/support/scene_text.h"
+#include "tests/support/sphere_chi2.h"
 
 #include <cmath>
 #include <random>

@@ -1,7 +1,7 @@
-// test_image_stats.cpp: the image comparisons of `mltedit diff` (host/image_stats.h) on images
-// small enough to compute by hand: RMSE with the reference's noise removed, the edited-region
-// mask of a difference image, and the same figures restricted to that region.
-#include "host/image_stats.h"
+// test_image_stats.cpp: the image comparisons of `mltedit diff` (host/render/image_stats.h) on
+// images small enough to compute by hand: RMSE with the reference's noise removed, the
+// edited-region mask of a difference image, and the same figures restricted to that region.
+#include "host/render/image_stats.h"
 
 #include <catch2/catch.hpp>
 

@@ -3,8 +3,8 @@
 // Watertightness (no ray escapes a closed mesh through an edge or vertex), self-intersection
 // avoidance with offset_ray_origin, rays from inside spheres, and the hit point and normals that
 // surface_at reports.
-#include "host/geometry.h"
-#include "kernels/shared/bvh_traverse.h"
+#include "host/upload/geometry.h"
+#include "kernels/shared/geometry/bvh_traverse.h"
 
 #include <catch2/catch.hpp>
 

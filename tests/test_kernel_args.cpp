@@ -1,10 +1,10 @@
-// KernelArgs (host/kernel_args.h) sets a kernel's arguments in declaration order and refuses,
+// KernelArgs (host/cl/kernel_args.h) sets a kernel's arguments in declaration order and refuses,
 // naming the kernel and the parameter, an argument of the wrong type, out of order, or one too
 // many or too few. A tiny program of its own keeps the test apart from the renderer's kernels.
-#include "host/kernel_args.h"
-#include "host/kernel_program.h"
-#include "render_harness.h"
-#include "run_cli.h"
+#include "host/cl/kernel_args.h"
+#include "host/cl/kernel_program.h"
+#include "tests/support/render_harness.h"
+#include "tests/support/run_cli.h"
 
 #include <catch2/catch.hpp>
 

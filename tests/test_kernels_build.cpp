@@ -1,12 +1,12 @@
 // The kernels build on the default OpenCL device (PoCL in CI) without warnings, agree with the
 // host on every shared struct's size, come from the binary cache on a second build, and a broken
 // kernel fails with its build log.
-#include "host/device.h"
-#include "host/kernel_args.h"
-#include "host/kernel_program.h"
-#include "host/kernel_sources.h"
-#include "host/layout.h"
-#include "run_cli.h"
+#include "host/cl/device.h"
+#include "host/cl/kernel_args.h"
+#include "host/cl/kernel_program.h"
+#include "host/cl/kernel_sources.h"
+#include "host/upload/layout.h"
+#include "tests/support/run_cli.h"
 
 #include <catch2/catch.hpp>
 
@@ -29,11 +29,11 @@ TEST_CASE("kernel sources assemble with includes expanded once and #line markers
     std::vector<std::string> entries = embedded_kernel_entry_files();
     REQUIRE(std::find(entries.begin(), entries.end(), "path_tracer.cl") != entries.end());
     std::string src = assemble_kernel_program(entries);
-    CHECK(src.find("#line 1 \"shared/types.h\"") != std::string::npos);
+    CHECK(src.find("#line 1 \"shared/core/types.h\"") != std::string::npos);
     // Each header is inlined once, however many files include it.
-    size_t first = src.find("#line 1 \"shared/compat.h\"");
+    size_t first = src.find("#line 1 \"shared/core/compat.h\"");
     REQUIRE(first != std::string::npos);
-    CHECK(src.find("#line 1 \"shared/compat.h\"", first + 1) == std::string::npos);
+    CHECK(src.find("#line 1 \"shared/core/compat.h\"", first + 1) == std::string::npos);
     CHECK(src.find("#include \"") == std::string::npos);
     CHECK_THROWS_WITH(assemble_kernel_program({"no_such_file.cl"}),
                       Catch::Contains("no_such_file.cl"));

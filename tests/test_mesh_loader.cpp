@@ -1,6 +1,6 @@
 // test_mesh_loader.cpp: PLY (ASCII, binary little and big endian) and OBJ through OpenMesh.
 #include "meshio/mesh_loader.h"
-#include "support/scene_text.h"
+#include "tests/support/scene_text.h"
 
 #include <cstring>
 

@@ -1,8 +1,8 @@
-// The NL-means covariance filter (kernels/nlmeans.cl via host/nlmeans.h): the kernel matches the
-// host reference on random images of awkward sizes, keeps constants constant and PSD matrices
-// PSD, and its weights come from the guide alone (ALGORITHM.md §5, "NL-means").
-#include "host/nlmeans.h"
-#include "render_harness.h"
+// The NL-means covariance filter (kernels/nlmeans.cl via host/rerender/nlmeans.h): the kernel
+// matches the host reference on random images of awkward sizes, keeps constants constant and PSD
+// matrices PSD, and its weights come from the guide alone (ALGORITHM.md §5, "NL-means").
+#include "host/rerender/nlmeans.h"
+#include "tests/support/render_harness.h"
 
 #include <catch2/catch.hpp>
 

@@ -2,7 +2,7 @@
 //
 // Transform expectations are computed by hand from pbrt's conventions (CTM post-multiplied,
 // Transform's 16 numbers column by column), not read back from the implementation.
-#include "support/scene_text.h"
+#include "tests/support/scene_text.h"
 
 #include <cmath>
 #include <cstring>

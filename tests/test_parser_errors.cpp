@@ -2,7 +2,7 @@
 //
 // Every case names the line and column of the token at fault, counted by hand from the text
 // (columns are 1-based; "W\n" prefixes put the faulty directive on line 2).
-#include "support/scene_text.h"
+#include "tests/support/scene_text.h"
 
 #include <cstring>
 

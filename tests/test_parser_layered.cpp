@@ -1,9 +1,9 @@
 // test_parser_layered.cpp: the layered and composite materials (coateddiffuse, plastic, substrate,
 // coatedconductor, thindielectric, diffusetransmission, mix) and their errors (split from
 // test_parser_materials.cpp).
-#include "kernels/shared/fresnel.h"
+#include "kernels/shared/bsdf/fresnel.h"
 #include "meshio/parser.h"
-#include "support/scene_text.h"
+#include "tests/support/scene_text.h"
 
 #include <cmath>
 #include <cstring>

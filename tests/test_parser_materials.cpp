@@ -1,7 +1,7 @@
 // test_parser_materials.cpp: materials, constant textures, lights and lenient substitutions.
-#include "kernels/shared/fresnel.h"
+#include "kernels/shared/bsdf/fresnel.h"
 #include "meshio/parser.h"
-#include "support/scene_text.h"
+#include "tests/support/scene_text.h"
 
 #include <cmath>
 #include <cstring>

@@ -1,6 +1,6 @@
 // test_parser_shapes.cpp: the tessellated pbrt shapes (disk, cylinder, bilinearmesh) and object
 // instancing, through small inline scenes (split from test_parser.cpp, same conventions).
-#include "support/scene_text.h"
+#include "tests/support/scene_text.h"
 
 #include <cmath>
 #include <cstring>

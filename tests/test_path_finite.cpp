@@ -15,8 +15,8 @@
 // reflections, so a pixel sees sum_j F^(2j - 1) (about 8.97) times the emitted radiance, less what
 // masking-shadowing loses at these near-normal angles (of order alpha^2, negligible) and the
 // light that leaves the 100 x 100 plates (none: the rays drift sideways by at most 2 units).
-#include "kernels/shared/fresnel.h"
-#include "render_harness.h"
+#include "kernels/shared/bsdf/fresnel.h"
+#include "tests/support/render_harness.h"
 
 #include <catch2/catch.hpp>
 

@@ -1,8 +1,8 @@
 // Single-scene PSSMLT (kernels/pssmlt.cl) converges to the path tracer's image: per 8x8 block and
 // for the image mean, with Student-t(K - 1) quantiles over the K batches and a Šidák correction.
-#include "block_test.h"
-#include "host/estimators.h"
-#include "render_harness.h"
+#include "tests/support/block_test.h"
+#include "host/render/estimators.h"
+#include "tests/support/render_harness.h"
 
 #include <catch2/catch.hpp>
 

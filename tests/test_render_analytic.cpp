@@ -3,11 +3,11 @@
 // light and from an emitting enclosure) and a diffuse plane under a point light. Every pixel is
 // z-tested against the expected value with its own variance-of-the-mean estimate, with a Šidák
 // correction over the pixels tested.
-#include "kernels/shared/camera.h"
+#include "kernels/shared/geometry/camera.h"
 #include "meshio/image_io.h"
-#include "render_harness.h"
-#include "run_cli.h"
-#include "stats.h"
+#include "tests/support/render_harness.h"
+#include "tests/support/run_cli.h"
+#include "tests/support/stats.h"
 
 #include <catch2/catch.hpp>
 #include <fmt/format.h>

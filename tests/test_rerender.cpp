@@ -1,12 +1,12 @@
 // The re-rendering pipeline (ALGORITHM.md §4-§5): each of its estimates converges to PT(T), an
 // edit that changes nothing gives exactly zero differences, and bad input is refused clearly.
-#include "block_test.h"
-#include "host/rerender.h"
-#include "host/rjn16.h"
+#include "tests/support/block_test.h"
+#include "host/rerender/rerender.h"
+#include "host/rerender/rjn16.h"
 #include "meshio/edit.h"
 #include "meshio/image_io.h"
-#include "render_harness.h"
-#include "run_cli.h"
+#include "tests/support/render_harness.h"
+#include "tests/support/run_cli.h"
 
 #include <catch2/catch.hpp>
 

@@ -2,8 +2,8 @@
 //
 // The shared scenes live outside the repository (MLTEDIT_SHARED_SCENES); tests that need them
 // are skipped with a message when the folder is missing.
-#include "support/render_harness.h"
-#include "support/scene_text.h"
+#include "tests/support/render_harness.h"
+#include "tests/support/scene_text.h"
 
 #include <algorithm>
 #include <cmath>

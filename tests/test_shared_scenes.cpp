@@ -4,8 +4,8 @@
 //
 // The scenes live outside the repository (MLTEDIT_SHARED_SCENES, ../shared/scenes from the source
 // tree); a missing folder skips the test with a warning, as test_scene_files does.
-#include "render_harness.h"
-#include "stats.h"
+#include "tests/support/render_harness.h"
+#include "tests/support/stats.h"
 
 #include <catch2/catch.hpp>
 

@@ -1,6 +1,6 @@
 // test_stats.cpp: the distribution functions of tests/support/stats.h against closed forms and
 // published table values, and Pearson's statistic against its own null distribution.
-#include "support/stats.h"
+#include "tests/support/stats.h"
 
 #include <catch2/catch.hpp>
 

@@ -1,17 +1,17 @@
-// Textures (kernels/shared/texture.h, meshio/textures.cpp, host/texture_table.h): the device's
-// lookup equals the host's and an independent bilinear reference under every wrap mode; 8-bit
-// images are decoded by their encoding; checkerboard, scale and mix compose as pbrt-v4's; each
-// class parses and its errors name file:line; a constant-colour imagemap renders as the same rgb
-// reflectance; and an edit that swaps a material's texture gives D = PT(T) - PT(S).
-#include "block_test.h"
-#include "host/kernel_args.h"
-#include "host/kernel_program.h"
-#include "host/texture_table.h"
-#include "kernels/shared/surface.h"
-#include "kernels/shared/texture.h"
+// Textures (kernels/shared/bsdf/texture.h, meshio/textures.cpp, host/upload/texture_table.h): the
+// device's lookup equals the host's and an independent bilinear reference under every wrap mode;
+// 8-bit images are decoded by their encoding; checkerboard, scale and mix compose as pbrt-v4's;
+// each class parses and its errors name file:line; a constant-colour imagemap renders as the same
+// rgb reflectance; and an edit that swaps a material's texture gives D = PT(T) - PT(S).
+#include "tests/support/block_test.h"
+#include "host/cl/kernel_args.h"
+#include "host/cl/kernel_program.h"
+#include "host/upload/texture_table.h"
+#include "kernels/shared/geometry/surface.h"
+#include "kernels/shared/bsdf/texture.h"
 #include "meshio/edit.h"
-#include "render_harness.h"
-#include "scene_text.h"
+#include "tests/support/render_harness.h"
+#include "tests/support/scene_text.h"
 
 #include <catch2/catch.hpp>
 #include <fmt/format.h>

@@ -1,14 +1,14 @@
 // test_textures_render.cpp: textured materials rendered: a constant imagemap matches rgb
 // reflectance, and a texture edit's D (split from test_textures.cpp).
-#include "block_test.h"
-#include "host/kernel_args.h"
-#include "host/kernel_program.h"
-#include "host/texture_table.h"
-#include "kernels/shared/surface.h"
-#include "kernels/shared/texture.h"
+#include "tests/support/block_test.h"
+#include "host/cl/kernel_args.h"
+#include "host/cl/kernel_program.h"
+#include "host/upload/texture_table.h"
+#include "kernels/shared/geometry/surface.h"
+#include "kernels/shared/bsdf/texture.h"
 #include "meshio/edit.h"
-#include "render_harness.h"
-#include "scene_text.h"
+#include "tests/support/render_harness.h"
+#include "tests/support/scene_text.h"
 
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
@@ -31,7 +31,6 @@ namespace {
 void write_png(const std::string& path, int w, int h, const std::vector<uint8_t>& rgb) {
     REQUIRE(stbi_write_png(path.c_str(), w, h, 3, rgb.data(), 3 * w) != 0);
 }
-
 
 // A unit quad facing the camera (uv over it), under a uniform white sky, one bounce: each pixel
 // that sees the quad has expectation = reflectance.

@@ -3,11 +3,11 @@
 // equal PT(T) - PT(S) for edits of every kind, its h- and f-shares must reproduce PT(S) and PT(T)
 // (which checks the four-technique weights and the |R| = 2 factor of b), and an edit that changes
 // nothing must give exactly zero.
-#include "block_test.h"
-#include "bsdf_cases.h"
+#include "tests/support/block_test.h"
+#include "tests/support/bsdf_cases.h"
 #include "meshio/edit.h"
-#include "render_harness.h"
-#include "scene_text.h"
+#include "tests/support/render_harness.h"
+#include "tests/support/scene_text.h"
 
 #include <catch2/catch.hpp>
 

@@ -3,8 +3,8 @@
 #pragma once
 
 #include "host/cli/commands.h"
-#include "host/pssmlt.h"
-#include "host/scene_setup.h"
+#include "host/render/pssmlt.h"
+#include "host/upload/scene_setup.h"
 #include "meshio/image_io.h"
 #include "meshio/scene_desc.h"
 

@@ -1,6 +1,6 @@
 // `mltedit devices`: every OpenCL platform and device, with the index --device accepts.
 #include "host/cli/commands.h"
-#include "host/device.h"
+#include "host/cl/device.h"
 
 #include <fmt/format.h>
 

@@ -4,10 +4,10 @@
 // (ALGORITHM.md §6). `--layer NAME` tests A's layer NAME instead of its main image, so that the
 // estimates a re-render stores (cv, reuse, rerender) can be compared with a reference one by one.
 // `--region D.exr` adds the same figures inside the edited region that a long difference render D
-// marks (host/image_stats.h, edited_region; threshold `--region-threshold`).
+// marks (host/render/image_stats.h, edited_region; threshold `--region-threshold`).
 // Exit status 0; 1 if the images cannot be compared.
 #include "host/cli/commands.h"
-#include "host/image_stats.h"
+#include "host/render/image_stats.h"
 #include "meshio/image_io.h"
 
 #include <fmt/format.h>

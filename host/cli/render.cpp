@@ -6,11 +6,11 @@
 // D = F - H directly with the two-scene chain (ALGORITHM.md §4, step 1; needs --edit): signed
 // values in the EXR, a diverging blue-white-red PNG.
 #include "host/cli/common_options.h"
-#include "host/image.h"
-#include "host/kernel_program.h"
-#include "host/path_tracer.h"
-#include "host/pssmlt.h"
-#include "host/scene_hash.h"
+#include "host/util/image.h"
+#include "host/cl/kernel_program.h"
+#include "host/render/path_tracer.h"
+#include "host/render/pssmlt.h"
+#include "host/upload/scene_hash.h"
 #include "meshio/edit.h"
 
 #include <fmt/format.h>

@@ -2,15 +2,15 @@
 //
 // The source image H_M of S comes from --source (an EXR written by `mltedit render`, whose
 // metadata names the scene it shows) or is path traced at --source-spp and cached
-// (host/source_image.h). --method picks one of the methods of host/rerender_methods.h. Output
-// layers: the final image as R,G,B; cv, reuse, rerender, difference; weights (R,G,B = w_cv,
-// w_reuse, w_rerender); variance (of the final, per channel); importance (the step-2 pixel factor
-// of Q, in all three channels); samples (step-2 chain states per pixel, in all three channels).
-// pssmlt writes the final image and its variance only.
+// (host/rerender/source_image.h). --method picks one of the methods of
+// host/rerender/rerender_methods.h. Output layers: the final image as R,G,B; cv, reuse, rerender,
+// difference; weights (R,G,B = w_cv, w_reuse, w_rerender); variance (of the final, per channel);
+// importance (the step-2 pixel factor of Q, in all three channels); samples (step-2 chain states
+// per pixel, in all three channels). pssmlt writes the final image and its variance only.
 #include "host/cli/common_options.h"
-#include "host/kernel_program.h"
-#include "host/rerender_methods.h"
-#include "host/source_image.h"
+#include "host/cl/kernel_program.h"
+#include "host/rerender/rerender_methods.h"
+#include "host/rerender/source_image.h"
 #include "meshio/edit.h"
 
 #include <fmt/format.h>

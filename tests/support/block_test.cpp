@@ -1,6 +1,6 @@
-#include "block_test.h"
+#include "tests/support/block_test.h"
 
-#include "stats.h"
+#include "tests/support/stats.h"
 
 #include <fmt/format.h>
 

@@ -6,7 +6,7 @@
 // float grid of the kernels' samplers).
 #pragma once
 
-#include "kernels/shared/bsdf.h"
+#include "kernels/shared/bsdf/bsdf.h"
 #include "meshio/material_make.h"
 
 #include <cmath>

@@ -1,6 +1,6 @@
-#include "render_harness.h"
+#include "tests/support/render_harness.h"
 
-#include "host/kernel_program.h"
+#include "host/cl/kernel_program.h"
 
 namespace mltedit::test {
 

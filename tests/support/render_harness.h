@@ -2,10 +2,10 @@
 // the device and the kernel program built once per test executable.
 #pragma once
 
-#include "host/device.h"
-#include "host/path_tracer.h"
-#include "host/pssmlt.h"
-#include "host/scene_setup.h"
+#include "host/cl/device.h"
+#include "host/render/path_tracer.h"
+#include "host/render/pssmlt.h"
+#include "host/upload/scene_setup.h"
 #include "meshio/scene_desc.h"
 
 #include <string>

@@ -1,4 +1,4 @@
-#include "run_cli.h"
+#include "tests/support/run_cli.h"
 
 #include <array>
 #include <atomic>

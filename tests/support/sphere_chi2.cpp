@@ -1,5 +1,5 @@
 // sphere_chi2.cpp: see sphere_chi2.h.
-#include "sphere_chi2.h"
+#include "tests/support/sphere_chi2.h"
 
 #include <algorithm>
 #include <cmath>

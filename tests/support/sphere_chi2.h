@@ -10,8 +10,8 @@
 // sampler that loses or invents probability mass fails the test too.
 #pragma once
 
-#include "kernels/shared/compat.h"
-#include "stats.h"
+#include "kernels/shared/core/compat.h"
+#include "tests/support/stats.h"
 
 #include <functional>
 #include <vector>

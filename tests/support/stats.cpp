@@ -1,5 +1,5 @@
 // stats.cpp: see stats.h for the methods.
-#include "stats.h"
+#include "tests/support/stats.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,0 +1,114 @@
+#include "host/render/path_tracer.h"
+
+#include "host/render/estimators.h"
+#include "host/cl/kernel_program.h"
+#include "host/util/progress.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+
+namespace mltedit {
+
+double run_passes(Device& device, cl::Kernel& kernel, KernelArgs& args, size_t pass_arg,
+                  size_t pixels, int spp, int per_pass, uint32_t seed, const char* label,
+                  bool quiet) {
+    Progress progress(label, quiet);
+    auto t0 = std::chrono::steady_clock::now();
+    for (int begin = 0; begin < spp; begin += per_pass) {
+        PtPass pass{};
+        pass.seed = seed;
+        pass.sample_begin = (uint)begin;
+        pass.samples = (uint)std::min(per_pass, spp - begin);
+        args.reset(pass_arg, pass);
+        run_kernel_1d(device, kernel, pixels);
+        int done = begin + (int)pass.samples;
+        progress.update((double)done / spp, fmt::format("{}/{} spp", done, spp));
+    }
+    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    progress.done();
+    return seconds;
+}
+
+namespace {
+
+// render_pt's accumulators per pixel: running mean and Welford's M2 (float4), dropped samples
+// and rays cast.
+struct PtBuffers {
+    cl::Buffer mean, m2, nonfinite, ray_count;
+};
+
+PtBuffers allocate_pt(Device& device, size_t pixels) {
+    const cl::Context& ctx = device.context();
+    PtBuffers b{cl::Buffer(ctx, CL_MEM_READ_WRITE, pixels * 4 * sizeof(float)),
+                cl::Buffer(ctx, CL_MEM_READ_WRITE, pixels * 4 * sizeof(float)),
+                cl::Buffer(ctx, CL_MEM_READ_WRITE, pixels * sizeof(uint32_t)),
+                cl::Buffer(ctx, CL_MEM_READ_WRITE, pixels * sizeof(uint32_t))};
+    device.queue().enqueueFillBuffer(b.ray_count, 0u, 0, pixels * sizeof(uint32_t));
+    device.queue().enqueueFillBuffer(b.mean, 0.0f, 0, pixels * 4 * sizeof(float));
+    device.queue().enqueueFillBuffer(b.m2, 0.0f, 0, pixels * 4 * sizeof(float));
+    device.queue().enqueueFillBuffer(b.nonfinite, 0u, 0, pixels * sizeof(uint32_t));
+    return b;
+}
+
+// The mean and the variance of the mean per pixel, with the dropped samples and rays summed.
+void resolve_pt(Device& device, const PtBuffers& b, size_t pixels, int spp, RenderedImage& img) {
+    std::vector<float> mean4(pixels * 4), m24(pixels * 4);
+    std::vector<uint32_t> bad(pixels), rays(pixels);
+    device.queue().enqueueReadBuffer(b.ray_count, CL_TRUE, 0, rays.size() * sizeof(uint32_t),
+                                     rays.data());
+    device.queue().enqueueReadBuffer(b.mean, CL_TRUE, 0, mean4.size() * sizeof(float),
+                                     mean4.data());
+    device.queue().enqueueReadBuffer(b.m2, CL_TRUE, 0, m24.size() * sizeof(float), m24.data());
+    device.queue().enqueueReadBuffer(b.nonfinite, CL_TRUE, 0, bad.size() * sizeof(uint32_t),
+                                     bad.data());
+    img.mean.resize(pixels * 3);
+    img.variance.resize(pixels * 3);
+    const double n = spp;
+    for (size_t i = 0; i < pixels; ++i) {
+        for (int c = 0; c < 3; ++c) {
+            img.mean[i * 3 + c] = mean4[i * 4 + c];
+            // Welford's M2 of the samples: the variance of their mean (host/render/estimators.h).
+            img.variance[i * 3 + c] = (float)mean_covariance(m24[i * 4 + c], n);
+        }
+        img.nonfinite_samples += bad[i];
+        img.rays += rays[i];
+    }
+}
+
+} // namespace
+
+RenderedImage render_path_traced(Device& device, const cl::Program& program,
+                                 const DeviceScene& scene, const PathTraceOptions& options) {
+    if (scene.info.num_scenes != 1u)
+        throw std::logic_error("render_path_traced renders one scene; got a two-scene upload");
+    if (options.spp <= 0) throw std::invalid_argument("--spp must be positive");
+    const size_t pixels = (size_t)scene.info.width * scene.info.height;
+    RenderedImage img;
+    img.width = (int)scene.info.width;
+    img.height = (int)scene.info.height;
+    img.spp = options.spp;
+
+    PtBuffers b = allocate_pt(device, pixels);
+    cl::Kernel k(program, "render_pt");
+    KernelArgs args(k);
+    args.scene(scene);
+    const size_t pass_arg = args.index_of_next();
+    args.value(PtPass{})
+        .buffer<cl_float4>(b.mean)
+        .buffer<cl_float4>(b.m2)
+        .buffer<uint32_t>(b.nonfinite)
+        .buffer<uint32_t>(b.ray_count)
+        .done();
+    int per_pass = options.samples_per_pass > 0
+                       ? options.samples_per_pass
+                       : (int)std::clamp<size_t>((1u << 20) / std::max<size_t>(pixels, 1), 1, 64);
+    img.seconds = run_passes(device, k, args, pass_arg, pixels, options.spp, per_pass, options.seed,
+                             "render", options.quiet);
+    img.paths = (uint64_t)pixels * (uint64_t)options.spp;
+    resolve_pt(device, b, pixels, options.spp, img);
+    return img;
+}
+
+} // namespace mltedit

@@ -1,0 +1,46 @@
+// path_tracer.h: independent-sample path tracing on the device (kernels/path_tracer.cl).
+#pragma once
+
+#include "host/cl/device.h"
+#include "host/cl/kernel_args.h"
+#include "host/upload/scene_setup.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace mltedit {
+
+struct PathTraceOptions {
+    int spp = 16;
+    uint32_t seed = 0;
+    bool quiet = false;
+    // Samples per pixel per kernel launch; 0 chooses about 2^20 paths per launch. Part of the
+    // determinism contract: the same value gives the same bits.
+    int samples_per_pass = 0;
+};
+
+struct RenderedImage {
+    int width = 0, height = 0;
+    int spp = 0;
+    std::vector<float> mean;        // rgb per pixel
+    std::vector<float> variance;    // rgb per pixel: variance of the mean (sample variance / spp)
+    uint64_t nonfinite_samples = 0; // dropped NaN/Inf samples (reported, never silent)
+    double seconds = 0;             // wall time of the kernel passes
+    uint64_t paths = 0;             // traced camera paths
+    uint64_t rays = 0;              // rays cast (closest-hit and shadow)
+};
+
+// Renders `scene` (single-scene: scene.info.num_scenes must be 1; to render T upload T's
+// materials as the source table).
+RenderedImage render_path_traced(Device& device, const cl::Program& program,
+                                 const DeviceScene& scene, const PathTraceOptions& options);
+
+// The pass loop of the independent-sample kernels (render_pt, render_rjn16): launches `kernel`
+// over `pixels` work-items in passes of at most `per_pass` samples per pixel until `spp` are
+// done, re-setting the PtPass argument at `pass_arg` (seed, first sample, count) each time, with
+// a progress line "label: ... done/spp spp". Returns the passes' wall time in seconds.
+double run_passes(Device& device, cl::Kernel& kernel, KernelArgs& args, size_t pass_arg,
+                  size_t pixels, int spp, int per_pass, uint32_t seed, const char* label,
+                  bool quiet);
+
+} // namespace mltedit

@@ -1,0 +1,350 @@
+#include "host/render/pssmlt.h"
+
+#include "host/render/estimators.h"
+#include "host/cl/kernel_program.h"
+#include "host/render/path_tracer.h"
+#include "host/util/progress.h"
+#include "kernels/shared/core/rng.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace mltedit {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+template <class T> cl::Buffer device_buffer(Device& device, size_t count, size_t& bytes) {
+    size_t size = std::max<size_t>(count, 1) * sizeof(T);
+    bytes += size;
+    try {
+        cl::Buffer b(device.context(), CL_MEM_READ_WRITE, size);
+        device.queue().enqueueFillBuffer(b, (cl_uchar)0, 0, size);
+        return b;
+    } catch (const cl::Error& e) {
+        throw OpenClError(fmt::format("{}: cannot allocate {} bytes for the Markov chains: {}",
+                                      device.description(), size, cl_error_name(e.err())));
+    }
+}
+
+} // namespace
+
+int default_chain_count(double total_mutations, int batches) {
+    double c = std::min(16384.0, std::floor(total_mutations / 16.0));
+    int chains = (int)std::max(c, (double)batches);
+    return std::max(batches, chains / batches * batches);
+}
+
+namespace {
+
+// The device memory of one run: chain state (counted in MltResult::state_bytes) and the films.
+struct ChainBuffers {
+    cl::Buffer importance, targets, start, u_cur, u_prop, states, stats, film_a, film_b, visits,
+        moments;
+};
+
+// One run of the K batches of chains (ALGORITHM.md §3), in the order run_mlt calls its steps.
+struct ChainRun {
+    ChainRun(Device& d, const cl::Program& pr, const DeviceScene& s, const MltOptions& opt)
+        : device(d), program(pr), scene(s), o(opt) {}
+
+    Device& device;
+    const cl::Program& program;
+    const DeviceScene& scene;
+    const MltOptions& o;
+    uint32_t pixels = 0, dims = 0, cpb = 0, mpc = 0, boot = 0; // cpb, mpc: per batch, per chain
+    int K = 0, chains = 0;
+    bool pair = false;
+    MltParams p{};
+    ChainBuffers buf;
+    MltResult res;
+
+    void plan();
+    void allocate();
+    void bootstrap();
+    void run();
+    MltResult resolve();
+
+  private:
+    void fill_params();
+    std::vector<uint32_t> choose_starts(const std::vector<float>& pool);
+    void init_chains();
+    void resolve_films();
+    void resolve_moments();
+};
+
+// Checks the options and sizes the run: chains, mutations per chain, bootstrap pool.
+void ChainRun::plan() {
+    if (o.batches < 1) throw std::invalid_argument("--batches must be at least 1");
+    if (!(o.spp > 0)) throw std::invalid_argument("--spp must be positive");
+    if (o.p_large < 0 || o.p_large > 1 || o.p_flip < 0 || o.p_flip > 1)
+        throw std::invalid_argument("--plarge and --pflip must lie in [0, 1]");
+    const SceneInfo& info = scene.info;
+    pixels = info.width * info.height;
+    dims = MLT_NUM_DIMS(info.max_depth);
+    K = o.batches;
+    double total = o.spp * pixels;
+    chains = o.chains > 0 ? o.chains : default_chain_count(total, K);
+    if (chains % K != 0)
+        throw std::invalid_argument(
+            fmt::format("--chains {} is not a multiple of --batches {}", chains, K));
+    cpb = (uint32_t)(chains / K);
+    mpc = (uint32_t)std::ceil(total / chains);
+    if ((double)mpc * (2.0 * dims + 4) >= 4294967296.0)
+        throw std::invalid_argument(fmt::format(
+            "{} mutations per chain exceed one chain's random stream: use more --chains", mpc));
+    boot = (uint32_t)std::max(1, o.bootstrap / K);
+    if (!o.importance.empty() && o.importance.size() != pixels)
+        throw std::invalid_argument("importance image has the wrong size");
+    pair = o.target == MLT_TARGET_PAIR;
+    fill_params();
+}
+
+// The kernels' parameters, with the fixed-point scales the sizes allow.
+void ChainRun::fill_params() {
+    p.seed = o.seed;
+    p.target = o.target;
+    p.dims = dims;
+    p.chains = (uint32_t)chains;
+    p.chains_per_batch = cpb;
+    p.bootstrap_per_batch = boot;
+    p.pixels = pixels;
+    p.p_large = o.p_large;
+    p.p_flip = o.p_flip;
+    p.s1 = 1.0f / 1024.0f;
+    p.s2 = 1.0f / 64.0f;
+    // Splat components are bounded by 2 / 0.0722 < 32 (mlt_chain.h). With at most 2 splats per
+    // mutation, |film| <= 2 * cpb * mpc * 32 * scale, kept below 2^62.
+    p.splat_bound = 32.0f;
+    double max_scale = std::ldexp(1.0, 62) / (2.0 * cpb * (double)mpc * p.splat_bound);
+    p.fixed_scale = (float)std::ldexp(1.0, std::min(40, (int)std::floor(std::log2(max_scale))));
+    // Moments are bounded by splat_bound^2 per splat (mlt_splat_moments).
+    double max_moment_scale = max_scale / p.splat_bound;
+    p.per_sample = o.per_sample ? 1u : 0u;
+    p.moment_scale =
+        (float)std::ldexp(1.0, std::min(40, (int)std::floor(std::log2(max_moment_scale))));
+}
+
+void ChainRun::allocate() {
+    size_t bytes = 0, state_bytes = 0;
+    buf.importance = device_buffer<float>(device, pixels, bytes);
+    std::vector<float> imp = o.importance.empty() ? std::vector<float>(pixels, 1.0f) : o.importance;
+    device.queue().enqueueWriteBuffer(buf.importance, CL_TRUE, 0, pixels * sizeof(float),
+                                      imp.data());
+    buf.targets = device_buffer<float>(device, (size_t)K * boot, bytes);
+    buf.start = device_buffer<uint32_t>(device, chains, state_bytes);
+    buf.u_cur = device_buffer<float>(device, (size_t)chains * dims, state_bytes);
+    buf.u_prop = device_buffer<float>(device, (size_t)chains * dims, state_bytes);
+    buf.states = device_buffer<ChainState>(device, chains, state_bytes);
+    buf.stats = device_buffer<uint32_t>(device, (size_t)chains * MLT_STAT_COUNT, state_bytes);
+    size_t film_len = (size_t)K * pixels * 3;
+    buf.film_a = device_buffer<cl_long>(device, film_len, bytes);
+    buf.film_b = device_buffer<cl_long>(device, pair ? film_len : 1, bytes);
+    buf.visits = device_buffer<uint32_t>(device, pixels, bytes);
+    const size_t moments_len = o.per_sample ? (size_t)K * pixels * MLT_MOMENTS_PER_PIXEL : 1;
+    buf.moments = device_buffer<cl_long>(device, moments_len, bytes);
+    res.width = (int)scene.info.width;
+    res.height = (int)scene.info.height;
+    res.batches = K;
+    res.chains = chains;
+    res.spp_per_batch = (double)cpb * mpc / pixels;
+    res.mutations = (uint64_t)chains * mpc;
+    res.state_bytes = state_bytes;
+}
+
+// Per batch k: b_k = |R| mean(I) over its pool, and each chain's start drawn from the pool in
+// proportion to I (ALGORITHM.md §3). |R|: forget it and the image is half-scale.
+std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool) {
+    const double R = scene.info.num_scenes;
+    std::vector<uint32_t> start_index(chains);
+    res.b.resize(K);
+    res.bootstrap_var.resize(K);
+    for (int k = 0; k < K; ++k) {
+        std::vector<double> cdf(boot);
+        double sum = 0, sum2 = 0;
+        for (uint32_t i = 0; i < boot; ++i) {
+            double v = pool[(size_t)k * boot + i];
+            sum += v;
+            sum2 += v * v;
+            cdf[i] = sum;
+        }
+        res.b[k] = R * (sum / boot);
+        res.bootstrap_var[k] = bootstrap_relative_variance(sum, sum2, boot);
+        for (uint32_t c = 0; c < cpb; ++c) {
+            double u = hash_uniform(rng_key(MLT_RNG_START, o.seed, (uint)k, c), 0u) * sum;
+            size_t i = std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin();
+            start_index[(size_t)k * cpb + c] = (uint32_t)std::min<size_t>(i, boot - 1);
+        }
+    }
+    return start_index;
+}
+
+void ChainRun::init_chains() {
+    cl::Kernel ki(program, "mlt_init");
+    KernelArgs(ki)
+        .scene(scene)
+        .value(p)
+        .buffer<float>(buf.importance)
+        .buffer<uint32_t>(buf.start)
+        .buffer<float>(buf.u_cur)
+        .buffer<ChainState>(buf.states)
+        .done();
+    run_kernel_1d(device, ki, chains);
+}
+
+// I of every pool sample on the device, then b_k and the start states.
+void ChainRun::bootstrap() {
+    auto t0 = Clock::now();
+    cl::Kernel kb(program, "mlt_bootstrap");
+    KernelArgs(kb)
+        .scene(scene)
+        .value(p)
+        .buffer<float>(buf.importance)
+        .buffer<float>(buf.targets)
+        .done();
+    run_kernel_1d(device, kb, (size_t)K * boot);
+    std::vector<float> pool((size_t)K * boot);
+    device.queue().enqueueReadBuffer(buf.targets, CL_TRUE, 0, pool.size() * sizeof(float),
+                                     pool.data());
+    std::vector<uint32_t> start_index = choose_starts(pool);
+    device.queue().enqueueWriteBuffer(buf.start, CL_TRUE, 0, chains * sizeof(uint32_t),
+                                      start_index.data());
+    init_chains();
+    res.seconds_bootstrap = seconds_since(t0);
+}
+
+// The chains, in launches of about 2^20 mutations for the progress line.
+void ChainRun::run() {
+    auto t0 = Clock::now();
+    cl::Kernel ks(program, "mlt_step");
+    KernelArgs step_args(ks);
+    step_args.scene(scene);
+    const size_t params_arg = step_args.index_of_next();
+    step_args.value(p)
+        .buffer<float>(buf.importance)
+        .buffer<float>(buf.u_cur)
+        .buffer<float>(buf.u_prop)
+        .buffer<ChainState>(buf.states)
+        .buffer<cl_long>(buf.film_a)
+        .buffer<cl_long>(buf.film_b)
+        .buffer<uint32_t>(buf.stats)
+        .buffer<uint32_t>(buf.visits)
+        .buffer<cl_long>(buf.moments)
+        .done();
+    uint32_t per_launch = std::max<uint32_t>(1, (1u << 20) / (uint32_t)chains);
+    Progress progress("mlt", o.quiet);
+    for (uint32_t done = 0; done < mpc;) {
+        p.mutations = std::min(per_launch, mpc - done);
+        step_args.reset(params_arg, p);
+        run_kernel_1d(device, ks, chains);
+        done += p.mutations;
+        progress.update((double)done / mpc, fmt::format("{}/{} mutations per chain", done, mpc));
+    }
+    progress.done();
+    res.seconds_chains = seconds_since(t0);
+}
+
+// X_k = b_k / spp_k * (sum of splats) / scale.
+void ChainRun::resolve_films() {
+    const size_t film_len = (size_t)K * pixels * 3;
+    std::vector<cl_long> fa(film_len), fb(pair ? film_len : 0);
+    device.queue().enqueueReadBuffer(buf.film_a, CL_TRUE, 0, film_len * sizeof(cl_long), fa.data());
+    if (pair)
+        device.queue().enqueueReadBuffer(buf.film_b, CL_TRUE, 0, film_len * sizeof(cl_long),
+                                         fb.data());
+    res.film_a.assign(K, std::vector<float>(pixels * 3));
+    if (pair) res.film_b.assign(K, std::vector<float>(pixels * 3));
+    for (int k = 0; k < K; ++k) {
+        double f = res.b[k] / res.spp_per_batch / p.fixed_scale;
+        for (size_t i = 0; i < (size_t)pixels * 3; ++i) {
+            res.film_a[k][i] = (float)(fa[(size_t)k * pixels * 3 + i] * f);
+            if (pair) res.film_b[k][i] = (float)(fb[(size_t)k * pixels * 3 + i] * f);
+        }
+    }
+}
+
+// n = sum w as it is; the second moments scaled by c_k^2, c_k = b_k / spp_k (MltResult::moments).
+void ChainRun::resolve_moments() {
+    const size_t per_batch = (size_t)pixels * MLT_MOMENTS_PER_PIXEL;
+    std::vector<cl_long> m(K * per_batch);
+    device.queue().enqueueReadBuffer(buf.moments, CL_TRUE, 0, m.size() * sizeof(cl_long), m.data());
+    res.moments.assign(K, std::vector<double>(per_batch));
+    for (int k = 0; k < K; ++k) {
+        double c = res.b[k] / res.spp_per_batch;
+        for (size_t i = 0; i < per_batch; ++i) {
+            double v = m[(size_t)k * per_batch + i] / p.moment_scale;
+            res.moments[k][i] = i % MLT_MOMENTS_PER_PIXEL == 0 ? v : v * c * c;
+        }
+    }
+}
+
+MltResult ChainRun::resolve() {
+    resolve_films();
+    res.visits.resize(pixels);
+    device.queue().enqueueReadBuffer(buf.visits, CL_TRUE, 0, pixels * sizeof(uint32_t),
+                                     res.visits.data());
+    if (o.per_sample) resolve_moments();
+    std::vector<uint32_t> st((size_t)chains * MLT_STAT_COUNT);
+    device.queue().enqueueReadBuffer(buf.stats, CL_TRUE, 0, st.size() * sizeof(uint32_t),
+                                     st.data());
+    for (size_t i = 0; i < st.size(); ++i)
+        res.stats.counts[i % MLT_STAT_COUNT] += st[i];
+    return std::move(res);
+}
+
+} // namespace
+
+MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene& scene,
+                  const MltOptions& options) {
+    ChainRun run(device, program, scene, options);
+    run.plan();
+    run.allocate();
+    run.bootstrap();
+    run.run();
+    return run.resolve();
+}
+
+RenderedImage render_mlt_image(Device& device, const cl::Program& program, const DeviceScene& scene,
+                               const MltOptions& options,
+                               std::map<std::string, std::string>& metadata) {
+    if (options.target == MLT_TARGET_PAIR)
+        throw std::logic_error("render_mlt_image resolves film A only; the pair target has two");
+    MltResult r = run_mlt(device, program, scene, options);
+    const MltOptions& o = options;
+    RenderedImage img;
+    img.width = r.width;
+    img.height = r.height;
+    img.spp = (int)std::lround(o.spp);
+    batch_mean_and_variance(r.film_a, img.mean, img.variance);
+    img.seconds = r.seconds_bootstrap + r.seconds_chains;
+    img.paths = r.mutations;
+    img.nonfinite_samples = r.stats.counts[MLT_STAT_NONFINITE];
+    metadata["mltedit:chains"] = std::to_string(r.chains);
+    metadata["mltedit:batches"] = std::to_string(r.batches);
+    metadata["mltedit:mutations_per_pixel_per_batch"] = fmt::format("{:.4g}", r.spp_per_batch);
+    metadata["mltedit:acceptance_large"] =
+        fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_LARGE_PROPOSED));
+    metadata["mltedit:acceptance_small"] =
+        fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_SMALL_PROPOSED));
+    if (scene.info.num_scenes == 2)
+        metadata["mltedit:acceptance_flip"] =
+            fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_FLIP_PROPOSED));
+    metadata["mltedit:clamped_splats"] = std::to_string(r.stats.counts[MLT_STAT_CLAMPED]);
+    std::string bs;
+    for (double b : r.b)
+        bs += fmt::format("{}{:.6g}", bs.empty() ? "" : " ", b);
+    metadata["mltedit:b"] = bs;
+    if (r.stats.counts[MLT_STAT_CLAMPED] > 0)
+        fmt::print(stderr, "warning: {} splat components exceeded the bound and were clamped\n",
+                   r.stats.counts[MLT_STAT_CLAMPED]);
+    return img;
+}
+
+} // namespace mltedit

@@ -1,0 +1,82 @@
+// pssmlt.h: runs the Metropolis chains of kernels/pssmlt.cl (ALGORITHM.md §3) and resolves their
+// fixed-point films into per-batch images.
+//
+// K batches of chains run side by side in every launch; each batch has its own bootstrap pool,
+// normalisation b_k = |R| * mean(I) and films, so the batch images X_k are independent and the
+// variance of their mean is estimated from the batches (ALGORITHM.md §5, host/render/estimators.h).
+#pragma once
+
+#include "host/cl/device.h"
+#include "host/upload/scene_setup.h"
+
+#include <array>
+#include <map>
+#include <string>
+#include <cstdint>
+#include <vector>
+
+namespace mltedit {
+
+struct MltOptions {
+    uint32_t target = MLT_TARGET_LUMINANCE;
+    double spp = 16;        // mutations per pixel, all batches together
+    int chains = 0;         // all batches together; 0 = default (see default_chain_count)
+    int batches = 8;        // K
+    int bootstrap = 100000; // N_b, all batches together
+    float p_large = 0.3f;
+    float p_flip = 0.1f;
+    uint32_t seed = 0;
+    bool quiet = false;
+    // MLT_TARGET_PAIR: the pixel factor Y(|D~_j|) + eps of Q (one float per pixel); empty = 1.
+    std::vector<float> importance;
+    // Also accumulate the splats' second moments (--variance per-sample, ALGORITHM.md §5).
+    bool per_sample = false;
+};
+
+struct MltStats {
+    std::array<uint64_t, MLT_STAT_COUNT> counts{}; // summed MLT_STAT_* counters
+    double acceptance(int proposed) const {
+        return counts[proposed] ? (double)counts[proposed + 1] / counts[proposed] : 0.0;
+    }
+};
+
+struct MltResult {
+    int width = 0, height = 0, batches = 0;
+    // Per batch k, per pixel rgb: X_k of film A (and film B for the pair target), already scaled
+    // by b_k / spp_k (ALGORITHM.md §3).
+    std::vector<std::vector<float>> film_a, film_b;
+    std::vector<double> b; // per batch normalisation b_k
+    std::vector<double>
+        bootstrap_var;            // per batch Var(I) / (N_b,k mean(I)^2): relative variance of b_k
+    double spp_per_batch = 0;     // mutations per pixel of one batch (spp_k)
+    std::vector<uint32_t> visits; // per pixel: chain states after each step, all batches
+    // per_sample: per batch, MLT_MOMENTS_PER_PIXEL doubles per pixel: n = sum w, then
+    // c_k^2 sum w x^2 (rgb), c_k^2 sum w y^2 (rgb), c_k^2 sum w x y (rgb), c_k = b_k / spp_k; x, y
+    // the film-A and film-B splat values (so c_k sum w x is the batch image).
+    std::vector<std::vector<double>> moments;
+    uint64_t mutations = 0; // all batches
+    int chains = 0;
+    MltStats stats;
+    double seconds_bootstrap = 0, seconds_chains = 0;
+    size_t state_bytes = 0; // device memory of chain state (sample vectors, states, stats)
+};
+
+// The default number of chains: 16384, but at least one per batch and at most one per 16
+// mutations, rounded down to a multiple of the batch count.
+int default_chain_count(double total_mutations, int batches);
+
+// One run of the chains: check the options and size the run, allocate the device buffers,
+// bootstrap (b_k and the start states), run the chains, resolve the films into MltResult.
+MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene& scene,
+                  const MltOptions& options);
+
+// A whole image from film A of the chains, for the targets MLT_TARGET_LUMINANCE (single-scene
+// PSSMLT) and MLT_TARGET_DIFFERENCE (the two-scene difference D = F - H): the batch mean and its
+// batch-means variance, with chain statistics (acceptance rates, chains, batches, b) added to
+// `metadata`.
+struct RenderedImage;
+RenderedImage render_mlt_image(Device& device, const cl::Program& program, const DeviceScene& scene,
+                               const MltOptions& options,
+                               std::map<std::string, std::string>& metadata);
+
+} // namespace mltedit

@@ -1,0 +1,73 @@
+// rerender.h: the product's main job (ALGORITHM.md §4-§5): T's image from a high-quality source
+// image H_M of S (host/rerender/source_image.h) and an upload of the scenes the method runs on.
+//
+//   ours       step 1: two-scene difference chain (N1 mutations per pixel) -> <D>, CV = H_M + <D>;
+//              step 2: two-scene chain with Q = Q0 (Y|D~| + eps) (N2) -> reuse, re-render;
+//              3x3 covariance, NL-means filtered, BLUE blend of [CV, reuse, re-render].
+//   rjn16      independent samples traced in S and T: [reuse, re-render], 2x2 blend.
+//   rjn16-mlt  the step-2 chain with Q0 alone for all N mutations: [reuse, re-render], 2x2 blend.
+//   pssmlt     T from scratch with single-scene PSSMLT (N1 + N2 mutations per pixel).
+// Each method is a file of its own (host/rerender/method_*.cpp) behind the table of
+// rerender_methods.h.
+#pragma once
+
+#include "host/rerender/blend.h"
+#include "host/cl/device.h"
+#include "host/util/image.h"
+#include "host/rerender/nlmeans.h"
+#include "host/render/pssmlt.h"
+#include "host/upload/scene_setup.h"
+#include "host/rerender/source_image.h"
+#include "meshio/image_io.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace mltedit {
+
+enum class RerenderMethod { Ours, Rjn16, Rjn16Mlt, Pssmlt };
+
+// How the chains' variances are estimated (ALGORITHM.md §5): from the K batch means (default) or
+// with the paper's per-sample formula, which ignores chain correlation. RJN16's independent
+// samples always use per-sample statistics.
+enum class VarianceMode { Batch, PerSample };
+
+struct RerenderOptions {
+    RerenderMethod method = RerenderMethod::Ours;
+    double n1 = 128, n2 = 128; // mutations (samples) per pixel of steps 1 and 2; others: n1 + n2
+    uint32_t seed = 0;
+    bool quiet = false;
+    MltOptions mlt; // chains, batches, bootstrap, p_large, p_flip (target and spp are set here)
+    NlmOptions nlm;
+    VarianceMode variance = VarianceMode::Batch;
+};
+
+// The estimates are images (the output's EXR layers); pssmlt fills final_rgb and variance only.
+struct RerenderOutput {
+    int width = 0, height = 0;
+    RgbImage final_rgb; // the blend
+    RgbImage variance;  // per channel: w^T Sigma_c w with the unfiltered Sigma
+    RgbImage cv, reuse, rerender, difference; // the estimates and <D>
+    RgbImage weights;                         // rgb = (w_cv, w_reuse, w_rerender)
+    RgbImage importance; // rgb = the step-2 pixel factor Y|D~| + eps (replicated)
+    RgbImage samples;    // rgb = step-2 chain states per pixel (replicated)
+    // Per batch (rgb per pixel), for tests: H_M + <D>_k, H_M + <D2>_k, <F>_k. Every batch shares
+    // H_M, so the spread of the batches excludes H_M's own noise.
+    std::vector<std::vector<float>> cv_batches, reuse_batches, rerender_batches;
+    std::map<std::string, double> seconds; // per stage (also as mltedit:seconds_<stage>)
+    std::map<std::string, std::string> metadata;
+    std::array<size_t, kBlendPathCount> blend_paths{}; // also as mltedit:blend_<path>
+};
+
+// Runs options.method. `scene` is the upload the method's table entry names (rerender_methods.h):
+// a two-scene upload of (S, T) for ours, rjn16 and rjn16-mlt, T alone for pssmlt. The source must
+// have the render's size. Stage times and blend paths are also written to the metadata.
+RerenderOutput rerender(Device& device, const cl::Program& program, const DeviceScene& scene,
+                        const SourceImage& source, const RerenderOptions& options);
+
+// The output's EXR layers, those the method produced, in this order: the final image (""), cv,
+// reuse, rerender, difference, weights, variance, importance, samples.
+std::vector<ImageLayer> rerender_layers(const RerenderOutput& output);
+
+} // namespace mltedit

@@ -1,0 +1,99 @@
+#include "host/rerender/rerender_steps.h"
+
+#include "kernels/shared/core/rng.h"
+
+#include <fmt/format.h>
+
+namespace mltedit {
+
+double seconds_since(StageClock::time_point start) {
+    return std::chrono::duration<double>(StageClock::now() - start).count();
+}
+
+RerenderOutput start_output(const RerenderInput& in) {
+    RerenderOutput out;
+    out.width = (int)in.scene.info.width;
+    out.height = (int)in.scene.info.height;
+    return out;
+}
+
+namespace {
+
+// Reuse's and re-render's batch images, and what the chain saw per pixel.
+void record_step2_batches(const RerenderInput& in, const MltResult& r, const Step2Batches& b,
+                          const std::vector<float>& importance, RerenderOutput& out) {
+    for (const std::vector<float>& d : b.d)
+        out.reuse_batches.push_back(add(in.source.rgb, d));
+    out.rerender_batches = b.f;
+    out.metadata["mltedit:step2_acceptance_small"] =
+        fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_SMALL_PROPOSED));
+    out.metadata["mltedit:step2_acceptance_flip"] =
+        fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_FLIP_PROPOSED));
+    std::vector<float> visits(r.visits.size());
+    for (size_t p = 0; p < visits.size(); ++p)
+        visits[p] = (float)r.visits[p];
+    out.importance = replicate(importance, out.width, out.height);
+    out.samples = replicate(visits, out.width, out.height);
+}
+
+} // namespace
+
+Step2Result run_step2_chain(const RerenderInput& in, const RerenderOptions& o,
+                            const std::vector<float>& importance, double spp, const char* stage,
+                            RerenderOutput& out) {
+    auto t = StageClock::now();
+    MltOptions m = o.mlt;
+    m.target = MLT_TARGET_PAIR;
+    m.spp = spp;
+    m.seed = (uint32_t)mix64(((uint64_t)o.seed << 32) ^ 0x5732u);
+    m.quiet = o.quiet;
+    m.importance = importance;
+    m.per_sample = o.variance == VarianceMode::PerSample;
+    MltResult r = run_mlt(in.device, in.program, in.scene, m);
+    Step2Batches b = step2_batches(r, importance);
+    Step2Result s;
+    std::vector<float> unused;
+    batch_mean_and_variance(b.f, s.mean_f, unused);
+    batch_mean_and_variance(b.d, s.mean_d, unused);
+    s.moments = m.per_sample ? step2_moments_chain_per_sample(r, importance)
+                             : step2_moments_batch(b.d, b.f);
+    out.seconds[stage] = seconds_since(t);
+    record_step2_batches(in, r, b, importance, out);
+    s.has_samples.resize(r.visits.size());
+    for (size_t p = 0; p < r.visits.size(); ++p)
+        s.has_samples[p] = r.visits[p] > 0;
+    return s;
+}
+
+void blend_reuse_rerender(const RerenderInput& in, const RerenderOptions& o,
+                          const std::vector<float>& mean_d, const std::vector<float>& mean_f,
+                          const Step2Moments& m2, RerenderOutput& out) {
+    auto t = StageClock::now();
+    const SourceImage& src = in.source;
+    out.reuse = add(src, mean_d);
+    out.rerender = RgbImage{out.width, out.height, mean_f};
+    out.difference = RgbImage{out.width, out.height, mean_d};
+    std::vector<float> sigma = assemble_sigma_2(src.variance, m2);
+    sigma = nlmeans_filter(in.device, in.program, out.reuse.rgb,
+                           variance_of_sum(src.variance, m2.var_d), sigma, kSigmaEntries2,
+                           out.width, out.height, o.nlm);
+    BlendResult b = blend_images_2(out.reuse.rgb, out.rerender.rgb, sigma);
+    out.final_rgb = RgbImage{out.width, out.height, b.rgb};
+    out.weights = RgbImage{out.width, out.height, std::vector<float>(b.rgb.size(), 0.0f)};
+    for (size_t p = 0; p < out.weights.pixels(); ++p) {
+        out.weights.pixel(p)[1] = b.weights[p * 2];
+        out.weights.pixel(p)[2] = b.weights[p * 2 + 1];
+    }
+    out.variance = RgbImage{out.width, out.height, blend_variance_2(b.weights, src.variance, m2)};
+    record_blend_paths(out, b.path_counts);
+    out.seconds["blend"] = seconds_since(t);
+}
+
+void record_blend_paths(RerenderOutput& out, const std::array<size_t, kBlendPathCount>& counts) {
+    out.blend_paths = counts;
+    for (int p = 0; p < kBlendPathCount; ++p)
+        out.metadata[std::string("mltedit:blend_") + blend_path_name((BlendPath)p)] =
+            std::to_string(counts[p]);
+}
+
+} // namespace mltedit

@@ -1,0 +1,46 @@
+// rerender_steps.h: the steps the rerender methods share (ALGORITHM.md §4-§5), so that each
+// host/rerender/method_*.cpp reads as its algorithm: the step-2 pair chain (ours, rjn16-mlt) and
+// the 2-estimate blend of [reuse, re-render] (rjn16, rjn16-mlt).
+#pragma once
+
+#include "host/render/estimators.h"
+#include "host/rerender/rerender_methods.h"
+
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+namespace mltedit {
+
+using StageClock = std::chrono::steady_clock;
+double seconds_since(StageClock::time_point start);
+
+// An output of the render's size, with nothing in it yet.
+RerenderOutput start_output(const RerenderInput& input);
+
+// The means of the step-2 chain's estimates and their moments.
+struct Step2Result {
+    std::vector<float> mean_d, mean_f; // <D>_N2 and <F>_N2, rgb
+    Step2Moments moments;              // batch or per-sample (RerenderOptions::variance)
+    std::vector<uint8_t> has_samples;  // per pixel: the chain visited it
+};
+
+// The two-scene pair chain with Q = Q0 s, s = `importance` per pixel (ALGORITHM.md §4), at `spp`
+// mutations per pixel on step 2's own streams (its estimates must be uncorrelated with step 1's
+// <D>). Sets out's reuse and re-render batches, the importance and samples layers, the
+// acceptance metadata and out.seconds[stage].
+Step2Result run_step2_chain(const RerenderInput& input, const RerenderOptions& options,
+                            const std::vector<float>& importance, double spp, const char* stage,
+                            RerenderOutput& out);
+
+// The RJN16 baselines' blend: reuse = H_M + <D>, re-render = <F>, their 2x2 Σ NL-means filtered
+// with reuse as the guide, and the BLUE blend. Sets reuse, rerender, difference (<D>), the
+// final image, weights (w_cv = 0), variance and the blend paths.
+void blend_reuse_rerender(const RerenderInput& input, const RerenderOptions& options,
+                          const std::vector<float>& mean_d, const std::vector<float>& mean_f,
+                          const Step2Moments& moments, RerenderOutput& out);
+
+// The blend's path counts, as out.blend_paths and as mltedit:blend_<path> metadata.
+void record_blend_paths(RerenderOutput& out, const std::array<size_t, kBlendPathCount>& counts);
+
+} // namespace mltedit

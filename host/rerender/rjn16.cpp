@@ -1,0 +1,77 @@
+#include "host/rerender/rjn16.h"
+
+#include "host/cl/kernel_program.h"
+#include "host/render/path_tracer.h"
+
+#include <algorithm>
+
+namespace mltedit {
+namespace {
+
+// The kernel's five float4 accumulators per pixel, in kernels/rjn16.cl's order: mean(d), mean(f),
+// M2(d), M2(f) and the co-moment of (d, f), with d = c^f_T - c^h_S and f = c^f_T.
+constexpr int kAccumulators = 5;
+
+std::vector<float> rgb_of(const std::vector<float>& rgba, size_t pixels) {
+    std::vector<float> v(pixels * 3);
+    for (size_t p = 0; p < pixels; ++p)
+        for (int c = 0; c < 3; ++c)
+            v[p * 3 + c] = rgba[p * 4 + c];
+    return v;
+}
+
+std::vector<double> to_double(const std::vector<float>& v) {
+    return std::vector<double>(v.begin(), v.end());
+}
+
+// The means and, from the co-moments, their per-sample moments: the samples are independent,
+// so the per-sample formula is exact here (ALGORITHM.md §5; host/render/estimators.h).
+void resolve(const std::vector<std::vector<float>>& acc, size_t pixels, int spp,
+             Rjn16Samples& out) {
+    out.mean_d = rgb_of(acc[0], pixels);
+    out.mean_f = rgb_of(acc[1], pixels);
+    PerSampleSums centred; // Welford's co-moments: sum_d, sum_f stay empty
+    centred.count.assign(pixels, (double)spp);
+    centred.sum_dd = to_double(rgb_of(acc[2], pixels));
+    centred.sum_ff = to_double(rgb_of(acc[3], pixels));
+    centred.sum_df = to_double(rgb_of(acc[4], pixels));
+    out.moments = step2_moments_per_sample(centred);
+}
+
+} // namespace
+
+Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
+                                  const DeviceScene& scene, int spp, uint32_t seed, bool quiet) {
+    if (scene.info.num_scenes != 2u)
+        throw std::logic_error("render_rjn16_samples needs a two-scene upload");
+    if (spp <= 0) throw std::invalid_argument("RJN16 needs at least one sample per pixel");
+    const size_t pixels = (size_t)scene.info.width * scene.info.height;
+    const size_t bytes = pixels * 4 * sizeof(float);
+    std::vector<cl::Buffer> acc;
+    for (int i = 0; i < kAccumulators; ++i) {
+        acc.emplace_back(device.context(), CL_MEM_READ_WRITE, bytes);
+        device.queue().enqueueFillBuffer(acc.back(), 0.0f, 0, bytes);
+    }
+    cl::Kernel k(program, "render_rjn16");
+    KernelArgs args(k);
+    args.scene(scene);
+    const size_t pass_arg = args.index_of_next();
+    args.value(PtPass{});
+    for (int i = 0; i < kAccumulators; ++i)
+        args.buffer<cl_float4>(acc[i]);
+    args.done();
+    // Half the paths of a path-tracing pass per launch: every sample is two traces.
+    int per_pass = (int)std::clamp<size_t>((1u << 19) / std::max<size_t>(pixels, 1), 1, 64);
+    Rjn16Samples out;
+    out.seconds =
+        run_passes(device, k, args, pass_arg, pixels, spp, per_pass, seed, "rjn16", quiet);
+    out.spp = spp;
+    out.traces = 2ull * pixels * (uint64_t)spp;
+    std::vector<std::vector<float>> host(kAccumulators, std::vector<float>(pixels * 4));
+    for (int i = 0; i < kAccumulators; ++i)
+        device.queue().enqueueReadBuffer(acc[i], CL_TRUE, 0, bytes, host[i].data());
+    resolve(host, pixels, spp, out);
+    return out;
+}
+
+} // namespace mltedit

@@ -1,0 +1,111 @@
+#include "host/rerender/source_image.h"
+
+#include "host/render/path_tracer.h"
+#include "host/upload/scene_hash.h"
+#include "meshio/image_io.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+namespace mltedit {
+namespace {
+
+bool all_finite(const std::vector<float>& v) {
+    for (float x : v)
+        if (!std::isfinite(x)) return false;
+    return true;
+}
+
+// Path traces S at the request's spp and seed and writes it, with its variance and the scene hash
+// that identifies it, to the cache file `path`.
+SourceImage render_and_cache(Device& device, const cl::Program& program, const HostScene& s_host,
+                             const SourceRequest& r, const std::string& hash,
+                             const std::string& path) {
+    DeviceScene ds = upload_scene(device, s_host);
+    PathTraceOptions pt;
+    pt.spp = r.spp;
+    pt.seed = r.seed;
+    pt.quiet = r.quiet;
+    RenderedImage img = render_path_traced(device, program, ds, pt);
+    Image out;
+    out.width = img.width;
+    out.height = img.height;
+    out.layers.push_back({"", img.mean});
+    out.layers.push_back({"variance", img.variance});
+    out.metadata["mltedit:scene_hash"] = hash;
+    out.metadata["mltedit:spp"] = std::to_string(pt.spp);
+    out.metadata["mltedit:integrator"] = "path";
+    std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+    write_exr(path, out);
+    SourceImage src;
+    src.width = img.width;
+    src.height = img.height;
+    src.rgb = img.mean;
+    src.variance = img.variance;
+    return src;
+}
+
+// Unless forced, the file must name the scene it shows, and that must be S.
+void check_origin(const Image& img, const std::string& path, const std::string& hash) {
+    auto it = img.metadata.find("mltedit:scene_hash");
+    if (it == img.metadata.end())
+        throw std::runtime_error(
+            fmt::format("--source {} was not written by `mltedit render` (no scene hash): pass "
+                        "--force-source to use it anyway",
+                        path));
+    if (it->second != hash)
+        throw std::runtime_error(
+            fmt::format("--source {} shows another scene, resolution or maxdepth (hash {} vs {}): "
+                        "pass --force-source to use it anyway",
+                        path, it->second, hash));
+}
+
+SourceImage read_and_check(const std::string& path, int w, int h, const std::string& hash,
+                           const SourceRequest& r) {
+    Image img = read_exr(path);
+    if (img.width != w || img.height != h)
+        throw std::runtime_error(
+            fmt::format("--source {} is {}x{}, but the render is {}x{} (use --resolution to match)",
+                        path, img.width, img.height, w, h));
+    const ImageLayer* main = img.find_layer("");
+    if (!main) throw std::runtime_error(fmt::format("--source {}: no R,G,B channels", path));
+    if (!all_finite(main->rgb))
+        throw std::runtime_error(fmt::format("--source {} has NaN or infinite pixels", path));
+    if (!r.force) check_origin(img, path, hash);
+    SourceImage src;
+    src.width = w;
+    src.height = h;
+    src.rgb = main->rgb;
+    if (const ImageLayer* v = img.find_layer("variance")) {
+        if (!all_finite(v->rgb))
+            throw std::runtime_error(fmt::format("--source {}: variance layer has NaN/Inf", path));
+        src.variance = v->rgb;
+    } else if (!r.quiet) {
+        fmt::print(stderr, "source: {} has no variance layer: H_M is taken as exact\n", path);
+    }
+    return src;
+}
+
+} // namespace
+
+SourceImage obtain_source_image(Device& device, const cl::Program& program, const HostScene& s_host,
+                                const SourceRequest& r) {
+    const std::string hash = fmt::format("{:016x}", scene_hash(s_host));
+    const int w = (int)s_host.info.width, h = (int)s_host.info.height;
+    if (!r.path.empty()) return read_and_check(r.path, w, h, hash, r);
+    const std::string path =
+        fmt::format("{}/sources/{}-{}spp-seed{}.exr", cache_root_dir(), hash, r.spp, r.seed);
+    if (!std::filesystem::exists(path)) {
+        if (!r.quiet)
+            fmt::print(stderr, "source: path tracing S at {} spp (cached as {})\n", r.spp, path);
+        return render_and_cache(device, program, s_host, r, hash, path);
+    }
+    if (!r.quiet) fmt::print(stderr, "source: reusing the cached render {}\n", path);
+    // A cached render is read back and checked like a --source file, as before.
+    return read_and_check(path, w, h, hash, r);
+}
+
+} // namespace mltedit

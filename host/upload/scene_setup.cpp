@@ -1,0 +1,119 @@
+#include "host/upload/scene_setup.h"
+
+#include "kernels/shared/core/vecmath.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstring>
+
+namespace mltedit {
+
+void setup_camera(const CameraDesc& camera, int width, int height, SceneInfo& info) {
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c)
+            info.cam_to_world[r * 4 + c] = camera.camera_to_world.m[r][c];
+    info.width = (uint)width;
+    info.height = (uint)height;
+    if (camera.has_screen_window) {
+        for (int i = 0; i < 4; ++i)
+            info.screen[i] = camera.screen_window[i];
+    } else {
+        // pbrt: the shorter axis spans [-1, 1], the longer one [-aspect, aspect].
+        float aspect = (float)width / (float)height;
+        if (aspect > 1) {
+            info.screen[0] = -aspect, info.screen[1] = aspect, info.screen[2] = -1,
+            info.screen[3] = 1;
+        } else {
+            info.screen[0] = -1, info.screen[1] = 1;
+            info.screen[2] = -1 / aspect, info.screen[3] = 1 / aspect;
+        }
+    }
+    info.tan_half_fov = std::tan(camera.fov_degrees * 0.5f * (float)M_PI / 180.0f);
+}
+
+HostScene prepare_scene(const SceneDesc& source, const SceneDesc* target,
+                        const SceneOverrides& overrides) {
+    HostScene host;
+    if (source.meshes.empty() && source.spheres.empty())
+        throw SceneError(
+            SourceLoc{source.path, 0, 0},
+            "the scene has no shapes: nothing to render (expected at least one Shape)");
+    host.geometry = build_geometry(source);
+    host.materials_s = source.materials;
+    host.materials_t = target ? target->materials : source.materials;
+    if (host.materials_t.size() != host.materials_s.size())
+        throw std::runtime_error(fmt::format("{} and {} have different material tables",
+                                             source.path, target ? target->path : source.path));
+    if (host.materials_s.empty()) {
+        // Kernels index material 0 only through primitives; an empty scene still needs a buffer.
+        Material grey{};
+        grey.type = MLT_MAT_DIFFUSE;
+        grey.reflectance[0] = grey.reflectance[1] = grey.reflectance[2] = 0.5f;
+        host.materials_s.push_back(grey);
+        host.materials_t.push_back(grey);
+    }
+    // Before the comparison: textured materials must name merged nodes (texture_table.h).
+    host.textures = merge_textures(source, target, host.materials_s, host.materials_t);
+    host.edited.resize(host.materials_s.size());
+    for (size_t i = 0; i < host.edited.size(); ++i)
+        host.edited[i] =
+            std::memcmp(&host.materials_s[i], &host.materials_t[i], sizeof(Material)) != 0;
+
+    SceneInfo& info = host.info;
+    info = SceneInfo{};
+    int width = overrides.width > 0 ? overrides.width : source.width;
+    int height = overrides.height > 0 ? overrides.height : source.height;
+    setup_camera(source.camera, width, height, info);
+    info.max_depth = (uint)(overrides.max_depth >= 0 ? overrides.max_depth : source.max_depth);
+    info.num_scenes = target ? 2u : 1u;
+
+    float3 lo = host.geometry.bounds_min, hi = host.geometry.bounds_max;
+    if (host.geometry.prims.empty()) lo = hi = make_float3(0, 0, 0);
+    float3 c = (lo + hi) * 0.5f;
+    info.scene_center[0] = c.x, info.scene_center[1] = c.y, info.scene_center[2] = c.z;
+    info.scene_radius = std::fmax(length(hi - c), 1e-3f);
+
+    build_light_table(source, host);
+    info.num_prims = (uint)host.geometry.prims.size();
+    info.num_nodes = (uint)host.geometry.nodes.size();
+    info.num_lights = (uint)host.lights.size();
+    return host;
+}
+
+namespace {
+
+template <class T> cl::Buffer make_buffer(Device& device, const std::vector<T>& v, size_t& bytes) {
+    // OpenCL has no zero-sized buffers: an empty array becomes one zeroed element.
+    std::vector<T> one(1);
+    const std::vector<T>& data = v.empty() ? one : v;
+    size_t size = data.size() * sizeof(T);
+    bytes += size;
+    try {
+        return cl::Buffer(device.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, size,
+                          const_cast<T*>(data.data()));
+    } catch (const cl::Error& e) {
+        throw OpenClError(fmt::format("{}: cannot allocate {} bytes of scene data: {}",
+                                      device.description(), size, cl_error_name(e.err())));
+    }
+}
+
+} // namespace
+
+DeviceScene upload_scene(Device& device, const HostScene& host) {
+    DeviceScene d;
+    d.info = host.info;
+#define MLT_UPLOAD_(name, type, source) d.name = make_buffer<type>(device, host.source, d.bytes);
+    MLT_SCENE_BUFFERS(MLT_UPLOAD_)
+#undef MLT_UPLOAD_
+    return d;
+}
+
+void set_scene_args(KernelArgs& args, const DeviceScene& scene) {
+    args.value(scene.info);
+#define MLT_SET_ARG_(name, type, source) args.buffer<type>(scene.name);
+    MLT_SCENE_BUFFERS(MLT_SET_ARG_)
+#undef MLT_SET_ARG_
+}
+
+} // namespace mltedit

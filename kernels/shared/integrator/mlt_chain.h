@@ -1,0 +1,103 @@
+// mlt_chain.h: the pieces of a Kelemen PSSMLT chain (ALGORITHM.md §3) that are not path tracing:
+// the small-step mutation, the target function I and the splat of a state, and 64-bit fixed-point
+// splatting.
+//
+// Mutations are eager (every coordinate, every step; d is small) and symmetric, so the acceptance
+// is a = min(1, I(u', r') / I(u, r)). Small steps use Kelemen's exponential perturbation with
+// s1 = 1/1024, s2 = 1/64, wrapped into [0, 1).
+//
+// Splats are expected values: the proposal with weight a, the current state with 1 - a, each as
+// C(state) / I(state). Because I is a luminance of the splatted quantity, every component of
+// C / I is bounded (by 1 / 0.0722 for I = Y(c), and twice that for the pair target), so a fixed
+// point accumulator with a scale chosen by the host from the number of splats cannot overflow;
+// anything beyond MltParams.splat_bound is clamped and counted all the same.
+#ifndef MLTEDIT_MLT_CHAIN_H
+#define MLTEDIT_MLT_CHAIN_H
+
+#include "kernels/shared/integrator/path_sampler.h"
+#include "kernels/shared/core/rng.h"
+#include "kernels/shared/core/types.h"
+#include "kernels/shared/core/vecmath.h"
+
+// Kelemen et al. 2002: a step of size s2 * (s1 / s2)^u1, up or down by u2, wrapped.
+MLT_FN float mlt_mutate(float x, float s1, float s2, float u1, float u2) {
+    float dv = s2 * exp(-log(s2 / s1) * u1);
+    if (u2 < 0.5f) {
+        x += dv;
+        if (x >= 1.0f) x -= 1.0f;
+    } else {
+        x -= dv;
+        if (x < 0.0f) x += 1.0f;
+    }
+    // Rounding can land exactly on 1 (x - dv = -tiny, + 1); [0, 1) is the domain.
+    return x < 1.0f ? x : 0.0f;
+}
+
+MLT_FN float3 abs3(float3 v) {
+    return fabs(v);
+}
+
+// Pixel index j(u) of raster position (u0 * width, u1 * height).
+MLT_FN uint mlt_pixel(const SceneInfo* info, float u0, float u1) {
+    uint x = (uint)(u0 * (float)info->width);
+    uint y = (uint)(u1 * (float)info->height);
+    x = x < info->width ? x : info->width - 1u;
+    y = y < info->height ? y : info->height - 1u;
+    return y * info->width + x;
+}
+
+// The target I of a path result (ALGORITHM.md §4). `importance` is the step-2 pixel factor
+// Y(|D~_j|) + eps of the state's pixel (1 for the other targets).
+MLT_FN float mlt_target(uint target, const PathResult* pr, float importance) {
+    if (target == MLT_TARGET_LUMINANCE) return luminance(pr->c[0]);
+    if (target == MLT_TARGET_DIFFERENCE) return luminance(abs3(pr->c[1] - pr->c[0]));
+    return 0.5f * (luminance(pr->c[0]) + luminance(pr->c[1])) * importance;
+}
+
+MLT_FN int finite3(float3 v) {
+    return isfinite(v.x) && isfinite(v.y) && isfinite(v.z);
+}
+
+// Rounds v * scale to the nearest integer, clamping |v| to `bound` first (counted in *clamped).
+MLT_FN long mlt_fixed(float v, float scale, float bound, uint* clamped) {
+    if (fabs(v) > bound) {
+        ++*clamped;
+        v = v > 0.0f ? bound : -bound;
+    }
+    return (long)rint(v * scale);
+}
+
+#ifdef __OPENCL_C_VERSION__
+// Adds w * v to pixel `pixel` of a 3-channel fixed-point film.
+MLT_FN void mlt_splat3(__global long* film, uint pixel, float3 v, float w, const MltParams* p,
+                       uint* clamped) {
+    __global long* f = film + (size_t)pixel * 3u;
+    atom_add(f + 0, mlt_fixed(v.x * w, p->fixed_scale, p->splat_bound, clamped));
+    atom_add(f + 1, mlt_fixed(v.y * w, p->fixed_scale, p->splat_bound, clamped));
+    atom_add(f + 2, mlt_fixed(v.z * w, p->fixed_scale, p->splat_bound, clamped));
+}
+
+// Adds the second moments of one splat (film-A value x, film-B value y, weight w) to the moments
+// film: [w, w x^2, w y^2, w x y] per pixel (MLT_MOMENTS_PER_PIXEL longs). Values are clamped as
+// the splats are, so every term is bounded by splat_bound^2.
+MLT_FN void mlt_splat_moments(__global long* film, uint pixel, float3 x, float3 y, float w,
+                              const MltParams* p) {
+    __global long* f = film + (size_t)pixel * MLT_MOMENTS_PER_PIXEL;
+    const float b = p->splat_bound, s = p->moment_scale;
+    x = fmin(fmax(x, (float3)(-b)), (float3)(b));
+    y = fmin(fmax(y, (float3)(-b)), (float3)(b));
+    float3 xx = x * x * w, yy = y * y * w, xy = x * y * w;
+    atom_add(f + 0, (long)rint(w * s));
+    atom_add(f + 1, (long)rint(xx.x * s));
+    atom_add(f + 2, (long)rint(xx.y * s));
+    atom_add(f + 3, (long)rint(xx.z * s));
+    atom_add(f + 4, (long)rint(yy.x * s));
+    atom_add(f + 5, (long)rint(yy.y * s));
+    atom_add(f + 6, (long)rint(yy.z * s));
+    atom_add(f + 7, (long)rint(xy.x * s));
+    atom_add(f + 8, (long)rint(xy.y * s));
+    atom_add(f + 9, (long)rint(xy.z * s));
+}
+#endif
+
+#endif // MLTEDIT_MLT_CHAIN_H
