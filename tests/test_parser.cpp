@@ -8,39 +8,19 @@
 #include <cstring>
 
 using namespace mltedit;
+using mltedit_test::check_near;
+using mltedit_test::has_warning;
 using mltedit_test::load_text;
 using mltedit_test::TempDir;
+using mltedit_test::triangle;
 using mltedit_test::world;
 
 namespace {
-
-void check_near(float3 a, float3 b, float eps = 1e-5f) {
-    INFO("got (" << a.x << ", " << a.y << ", " << a.z << "), expected (" << b.x << ", " << b.y
-                 << ", " << b.z << ")");
-    CHECK(std::fabs(a.x - b.x) <= eps);
-    CHECK(std::fabs(a.y - b.y) <= eps);
-    CHECK(std::fabs(a.z - b.z) <= eps);
-}
 
 float3 apply(const Transform& t, float3 p, float w = 1) {
     return make_float3(t.m[0][0] * p.x + t.m[0][1] * p.y + t.m[0][2] * p.z + t.m[0][3] * w,
                        t.m[1][0] * p.x + t.m[1][1] * p.y + t.m[1][2] * p.z + t.m[1][3] * w,
                        t.m[2][0] * p.x + t.m[2][1] * p.y + t.m[2][2] * p.z + t.m[2][3] * w);
-}
-
-// A one-triangle mesh at the given points, for transform tests.
-std::string triangle(float3 a, float3 b, float3 c) {
-    char buf[256];
-    std::snprintf(buf, sizeof buf,
-                  "Shape \"trianglemesh\" \"point3 P\" [ %g %g %g %g %g %g %g %g %g ]\n", a.x, a.y,
-                  a.z, b.x, b.y, b.z, c.x, c.y, c.z);
-    return buf;
-}
-
-bool has_warning(const SceneDesc& s, const std::string& text) {
-    for (const std::string& w : s.warnings)
-        if (w.find(text) != std::string::npos) return true;
-    return false;
 }
 
 } // namespace

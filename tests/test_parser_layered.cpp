@@ -9,35 +9,12 @@
 #include <cstring>
 
 using namespace mltedit;
+using mltedit_test::check_rgb;
+using mltedit_test::check_rgb_6;
+using mltedit_test::has_warning;
 using mltedit_test::load_text;
+using mltedit_test::named;
 using mltedit_test::world;
-
-namespace {
-
-const Material& named(const SceneDesc& s, const std::string& name) {
-    return s.materials.at(s.named_materials.at(name));
-}
-
-void check_rgb(const float* v, float r, float g, float b) {
-    CHECK(v[0] == Approx(r).epsilon(1e-6));
-    CHECK(v[1] == Approx(g).epsilon(1e-6));
-    CHECK(v[2] == Approx(b).epsilon(1e-6));
-}
-
-// For values quoted to 6 decimals: equal up to that rounding.
-void check_rgb_6(const float* v, float r, float g, float b) {
-    CHECK(v[0] == Approx(r).margin(6e-7));
-    CHECK(v[1] == Approx(g).margin(6e-7));
-    CHECK(v[2] == Approx(b).margin(6e-7));
-}
-
-bool has_warning(const SceneDesc& s, const std::string& text) {
-    for (const std::string& w : s.warnings)
-        if (w.find(text) != std::string::npos) return true;
-    return false;
-}
-
-} // namespace
 
 namespace {
 

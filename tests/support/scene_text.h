@@ -6,6 +6,8 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <cmath>
+#include <cstdio>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +23,47 @@ inline mltedit::SceneDesc load_text(const std::string& text, bool lenient = fals
     mltedit::LoadOptions options;
     options.lenient = lenient;
     return mltedit::load_scene_from_string(text, kSceneName, base_dir, options);
+}
+
+// The material a scene names `name`.
+inline const Material& named(const mltedit::SceneDesc& s, const std::string& name) {
+    return s.materials.at(s.named_materials.at(name));
+}
+
+inline bool has_warning(const mltedit::SceneDesc& s, const std::string& text) {
+    for (const std::string& w : s.warnings)
+        if (w.find(text) != std::string::npos) return true;
+    return false;
+}
+
+inline void check_rgb(const float* v, float r, float g, float b) {
+    CHECK(v[0] == Approx(r).epsilon(1e-6));
+    CHECK(v[1] == Approx(g).epsilon(1e-6));
+    CHECK(v[2] == Approx(b).epsilon(1e-6));
+}
+
+// For values quoted to 6 decimals: equal up to that rounding.
+inline void check_rgb_6(const float* v, float r, float g, float b) {
+    CHECK(v[0] == Approx(r).margin(6e-7));
+    CHECK(v[1] == Approx(g).margin(6e-7));
+    CHECK(v[2] == Approx(b).margin(6e-7));
+}
+
+inline void check_near(float3 a, float3 b, float eps = 1e-5f) {
+    INFO("got (" << a.x << ", " << a.y << ", " << a.z << "), expected (" << b.x << ", " << b.y
+                 << ", " << b.z << ")");
+    CHECK(std::fabs(a.x - b.x) <= eps);
+    CHECK(std::fabs(a.y - b.y) <= eps);
+    CHECK(std::fabs(a.z - b.z) <= eps);
+}
+
+// A one-triangle mesh at the given points, for transform tests.
+inline std::string triangle(float3 a, float3 b, float3 c) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "Shape \"trianglemesh\" \"point3 P\" [ %g %g %g %g %g %g %g %g %g ]\n", a.x, a.y,
+                  a.z, b.x, b.y, b.z, c.x, c.y, c.z);
+    return buf;
 }
 
 // Everything before the world block that a scene needs, so tests can write only the world.
