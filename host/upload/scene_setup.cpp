@@ -1,6 +1,7 @@
 #include "host/upload/scene_setup.h"
 
 #include "kernels/shared/core/vecmath.h"
+#include "meshio/material_make.h"
 
 #include <fmt/format.h>
 
@@ -47,9 +48,7 @@ HostScene prepare_scene(const SceneDesc& source, const SceneDesc* target,
                                              source.path, target ? target->path : source.path));
     if (host.materials_s.empty()) {
         // Kernels index material 0 only through primitives; an empty scene still needs a buffer.
-        Material grey{};
-        grey.type = MLT_MAT_DIFFUSE;
-        grey.reflectance[0] = grey.reflectance[1] = grey.reflectance[2] = 0.5f;
+        const Material grey = diffuse_material(make_float3(0.5f, 0.5f, 0.5f));
         host.materials_s.push_back(grey);
         host.materials_t.push_back(grey);
     }
