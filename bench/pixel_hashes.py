@@ -12,15 +12,17 @@ metadata, whose timings differ between runs. With --check, the lines must equal 
 the script exits 1 naming the renders that differ. Same device, same bits: the hashes hold on one
 OpenCL device (PoCL's CPU device here), not across devices."""
 
-import argparse
 import hashlib
 import os
 import subprocess
 import sys
 import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SHARED = os.path.join(os.path.dirname(ROOT), "shared", "scenes")
+sys.dont_write_bytecode = True  # no __pycache__ beside the scripts
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import benchlib as bl  # noqa: E402
+
+ROOT, SHARED = bl.ROOT, bl.SHARED
 
 SCENES = [
     # name, scene, edit, resolution, maxdepth
@@ -48,15 +50,11 @@ def pixel_hash(dump_tool, exr):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap = bl.parser(__doc__)
     ap.add_argument("--check", help="file of recorded hashes that every line must match")
     args = ap.parse_args()
-    mltedit = os.path.join(args.build, "mltedit")
-    dump = os.path.join(args.build, "bench_exr_pixels")
-    for tool in (mltedit, dump):
-        if not os.access(tool, os.X_OK):
-            sys.exit(f"{tool} is missing: build first (cmake --build {args.build})")
+    mltedit = bl.Mltedit(os.path.join(args.build, "mltedit"))
+    dump = bl.Mltedit(os.path.join(args.build, "bench_exr_pixels")).binary
     lines = []
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, MLTEDIT_CACHE_DIR=os.path.join(tmp, "cache"),
@@ -68,7 +66,7 @@ def main():
                 sys.exit(f"{scene} is missing (the shared scenes sit beside the repository)")
             for kind, cmd in renders(scene, edit, resolution, maxdepth):
                 out = os.path.join(tmp, f"{name}-{kind}.exr")
-                subprocess.run([mltedit] + cmd + ["-o", out], check=True, env=env)
+                mltedit.run(cmd + ["-o", out], env=env)
                 line = f"{name}-{kind} {pixel_hash(dump, out)}"
                 print(line, flush=True)
                 lines.append(line)
