@@ -75,8 +75,6 @@ class KernelArgs {
     // Throws unless every parameter of the kernel has been set.
     void done() const;
 
-    const std::string& kernel_name() const { return name_; }
-
   private:
     void check(size_t index, const std::string& host_type) const;
     [[noreturn]] void fail(size_t index, const std::string& what) const;
