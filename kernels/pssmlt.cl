@@ -1,7 +1,8 @@
 // pssmlt.cl: Kelemen-style Metropolis chains in primary sample space, one chain per work-item,
 // single-scene (state u) or two-scene (state (u, r)), ALGORITHM.md §3. No barriers, no local
 // memory: chains are independent. Three kernels, run by host/render/pssmlt.cpp:
-//   mlt_bootstrap  I of bootstrap sample i of batch k (u and r from the stream (seed, k, i))
+//   mlt_bootstrap  I of bootstrap sample i of batch k (u and r from the stream (seed, k, i), the
+//                  raster dimensions stratified over the image)
 //   mlt_init       chain c starts at the bootstrap sample the host drew for it, replayed exactly
 //   mlt_step       `mutations` Metropolis steps per chain, splatting expected values and
 //                  counting the states each pixel holds (visits)
@@ -11,9 +12,10 @@ MLT_FN uint mlt_random_scene(float u) {
     return u < 0.5f ? 0u : 1u;
 }
 
-// The path of the state whose samples come from `src`, traced with scene r.
-MLT_FN PathResult mlt_evaluate(const SceneView* sc, const SampleSource* src, uint r, uint* pixel) {
-    float u0 = sample_dim(src, 0u), u1 = sample_dim(src, 1u);
+// The path of the state whose raster position is (u0, u1) and whose other samples come from
+// `src`, traced with scene r.
+MLT_FN PathResult mlt_evaluate(const SceneView* sc, const SampleSource* src, float u0, float u1,
+                               uint r, uint* pixel) {
     *pixel = mlt_pixel(&sc->info, u0, u1);
     float2 raster = (float2)(u0 * (float)sc->info.width, u1 * (float)sc->info.height);
     return trace_path(sc, src, r, raster);
@@ -35,24 +37,34 @@ MLT_FN float mlt_checked_target(const MltParams* p, PathResult* pr, float imp, u
 }
 
 // Splats the state (c_s, c_t, I) at `pixel` with weight w, as ALGORITHM.md §4 prescribes per
-// target: c / I, (C^f - C^h) / I, or C^f / Q0 and C^h / Q0.
-MLT_FN void mlt_splat_state(__global long* film_a, __global long* film_b, __global long* moments,
-                            const MltParams* p, uint pixel, float3 c_s, float3 c_t, float I,
-                            float imp, float w, uint* clamped) {
+// target: c / I, (C^f - C^h) / I, or C^f / Q0 and C^h / Q0, each times m = I / (I + lambda b'),
+// the balance heuristic between the chain and the large steps of §3.1 (m = 1 when lambda_b = 0,
+// plain Kelemen). With lambda_b > 0 the same splat times m again goes into film S, the first-order
+// sensitivity to b' that the host's correction (b-hat_k / b' - 1) S multiplies (§3.1, step 2).
+MLT_FN void mlt_splat_state(__global long* film_a, __global long* film_b, __global long* film_s,
+                            __global long* moments, const MltParams* p, uint pixel, float3 c_s,
+                            float3 c_t, float I, float imp, float w, uint* clamped) {
     if (!(w > 0.0f) || !(I > 0.0f)) return;
+    const float m = p->lambda_b > 0.0f ? I / (I + p->lambda_b) : 1.0f;
+    const int pair = p->target == MLT_TARGET_PAIR;
     float3 x, y = (float3)(0.0f);
     if (p->target == MLT_TARGET_LUMINANCE) {
         x = c_s / I;
-        mlt_splat3(film_a, pixel, x, w, p, clamped);
     } else if (p->target == MLT_TARGET_DIFFERENCE) {
         x = (c_t - c_s) / I;
-        mlt_splat3(film_a, pixel, x, w, p, clamped);
     } else {
         float q0 = I / imp;
         x = c_t / q0;
         y = c_s / q0;
-        mlt_splat3(film_a, pixel, x, w, p, clamped);
-        mlt_splat3(film_b, pixel, y, w, p, clamped);
+    }
+    x *= m;
+    y *= m;
+    mlt_splat3(film_a, pixel, x, w, p, clamped);
+    if (pair) mlt_splat3(film_b, pixel, y, w, p, clamped);
+    if (p->lambda_b > 0.0f) {
+        __global long* s = film_s + (size_t)pixel * (pair ? 6u : 3u);
+        mlt_splat3(s, 0u, x * m, w, p, clamped);
+        if (pair) mlt_splat3(s + 3, 0u, y * m, w, p, clamped);
     }
     if (p->per_sample) mlt_splat_moments(moments, pixel, x, y, w, p);
 }
@@ -69,7 +81,8 @@ __kernel void mlt_bootstrap(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const f
     src.key = rng_key(MLT_RNG_BOOTSTRAP, p.seed, batch, i);
     uint r = info.num_scenes == 2u ? mlt_random_scene(hash_uniform(src.key, p.dims)) : 0u;
     uint pixel, nonfinite = 0u;
-    PathResult pr = mlt_evaluate(&sc, &src, r, &pixel);
+    float2 raster = mlt_stratified_raster(src.key, i, p.strata_w, p.strata_h);
+    PathResult pr = mlt_evaluate(&sc, &src, raster.x, raster.y, r, &pixel);
     target_out[id] = mlt_checked_target(&p, &pr, mlt_importance(&p, importance, pixel), &nonfinite);
 }
 
@@ -82,14 +95,17 @@ __kernel void mlt_init(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
     uint batch = c / p.chains_per_batch;
     ulong key = rng_key(MLT_RNG_BOOTSTRAP, p.seed, batch, start[c]);
     __global float* u = u_cur + (size_t)c * p.dims;
-    for (uint d = 0; d < p.dims; ++d)
+    float2 raster = mlt_stratified_raster(key, start[c], p.strata_w, p.strata_h);
+    u[0] = raster.x;
+    u[1] = raster.y;
+    for (uint d = 2; d < p.dims; ++d)
         u[d] = hash_uniform(key, d);
     uint r = info.num_scenes == 2u ? mlt_random_scene(hash_uniform(key, p.dims)) : 0u;
     SampleSource src;
     src.stored = u;
     src.key = 0;
     uint pixel, nonfinite = 0u;
-    PathResult pr = mlt_evaluate(&sc, &src, r, &pixel);
+    PathResult pr = mlt_evaluate(&sc, &src, u[0], u[1], r, &pixel);
     ChainState st;
     st.target = mlt_checked_target(&p, &pr, mlt_importance(&p, importance, pixel), &nonfinite);
     st.c_s[0] = pr.c[0].x, st.c_s[1] = pr.c[0].y, st.c_s[2] = pr.c[0].z;
@@ -97,14 +113,15 @@ __kernel void mlt_init(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
     st.pixel = pixel;
     st.scene = r;
     st.rng_counter = 0u;
-    st.pad[0] = st.pad[1] = 0u;
+    st.large_sum = st.large_comp = 0.0f;
+    st.pad[0] = st.pad[1] = st.pad[2] = st.pad[3] = 0u;
     states[c] = st;
 }
 
 __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float* importance,
                        __global float* u_cur, __global float* u_prop, __global ChainState* states,
-                       __global long* film_a, __global long* film_b, __global uint* stats,
-                       __global uint* visits, __global long* moments) {
+                       __global long* film_a, __global long* film_b, __global long* film_s,
+                       __global uint* stats, __global uint* visits, __global long* moments) {
     uint c = get_global_id(0);
     if (c >= p.chains) return;
     SceneView sc = MLT_SCENE_VIEW();
@@ -112,6 +129,8 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
     size_t film_offset = (size_t)batch * p.pixels * 3u;
     __global long* fa = film_a + film_offset;
     __global long* fb = film_b + (p.target == MLT_TARGET_PAIR ? film_offset : 0u);
+    __global long* fs =
+        film_s + (p.lambda_b > 0.0f ? film_offset * (p.target == MLT_TARGET_PAIR ? 2u : 1u) : 0u);
     __global long* fm =
         moments + (p.per_sample ? (size_t)batch * p.pixels * MLT_MOMENTS_PER_PIXEL : 0u);
     __global float* uc = u_cur + (size_t)c * p.dims;
@@ -150,20 +169,32 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
         src.stored = up;
         src.key = 0;
         uint pixel;
-        PathResult pr = mlt_evaluate(&sc, &src, r, &pixel);
+        PathResult pr = mlt_evaluate(&sc, &src, up[0], up[1], r, &pixel);
         float imp = mlt_importance(&p, importance, pixel);
         float I = mlt_checked_target(&p, &pr, imp, &count[MLT_STAT_NONFINITE]);
         count[MLT_STAT_RAYS] += pr.rays;
         float a = st.target > 0.0f ? fmin(1.0f, I / st.target) : 1.0f;
+        if (large) {
+            // An independent uniform sample of I: into b-hat_k (ALGORITHM.md §3.1), summed in
+            // the chain's order (deterministic), Kahan-compensated.
+            float yk = I - st.large_comp;
+            float t = st.large_sum + yk;
+            st.large_comp = (t - st.large_sum) - yk;
+            st.large_sum = t;
+        }
 
-        // Expected-value splats of both states (ALGORITHM.md §3).
-        mlt_splat_state(fa, fb, fm, &p, pixel, pr.c[0], pr.c[1], I, imp, a,
-                        &count[MLT_STAT_CLAMPED]);
-        float3 cs = (float3)(st.c_s[0], st.c_s[1], st.c_s[2]);
-        float3 ct = (float3)(st.c_t[0], st.c_t[1], st.c_t[2]);
-        mlt_splat_state(fa, fb, fm, &p, st.pixel, cs, ct, st.target,
-                        mlt_importance(&p, importance, st.pixel), 1.0f - a,
-                        &count[MLT_STAT_CLAMPED]);
+        if (p.splat) {
+            // Expected-value splats of both states (ALGORITHM.md §3); under §3.1 a large step's
+            // proposal also counts as an independent sample: weight a + 1.
+            float wy = a + (large && p.lambda_b > 0.0f ? 1.0f : 0.0f);
+            mlt_splat_state(fa, fb, fs, fm, &p, pixel, pr.c[0], pr.c[1], I, imp, wy,
+                            &count[MLT_STAT_CLAMPED]);
+            float3 cs = (float3)(st.c_s[0], st.c_s[1], st.c_s[2]);
+            float3 ct = (float3)(st.c_t[0], st.c_t[1], st.c_t[2]);
+            mlt_splat_state(fa, fb, fs, fm, &p, st.pixel, cs, ct, st.target,
+                            mlt_importance(&p, importance, st.pixel), 1.0f - a,
+                            &count[MLT_STAT_CLAMPED]);
+        }
 
         int accept = rng_next(&rng) < a;
         uint kind = large ? MLT_STAT_LARGE_PROPOSED
@@ -180,7 +211,7 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
             st.scene = r;
         }
         // Where the chain is after this step: the per-pixel sample count of the image.
-        atomic_inc(visits + st.pixel);
+        if (p.splat) atomic_inc(visits + st.pixel);
     }
     st.rng_counter = rng.counter;
     states[c] = st;

@@ -38,8 +38,40 @@ void add_mlt_options(CLI::App& sub, MltOptions& o) {
     sub.add_option("--batches", o.batches,
                    "Independent batches of chains, for the variance estimate (default 8)")
         ->check(CLI::Range(2, 1024));
-    sub.add_option("--bootstrap", o.bootstrap, "Bootstrap samples, all batches (default 100000)")
+    sub.add_option("--bootstrap", o.bootstrap,
+                   "Bootstrap samples, all batches (default: 100000 or 4 per pixel, the larger)")
         ->check(CLI::PositiveNumber);
+    sub.add_option("--burnin", o.burnin,
+                   "Mutations per chain run before the first splat (default 0)");
+    sub.add_option_function<std::string>(
+           "--step-range",
+           [&o](const std::string& v) {
+               // S1:S2, Kelemen's small-step sizes; checked by the chain's plan (0 < S1 <= S2 < 1).
+               size_t colon = v.find(':');
+               try {
+                   if (colon == std::string::npos) throw std::invalid_argument(v);
+                   size_t n1 = 0, n2 = 0;
+                   o.s1 = std::stof(v.substr(0, colon), &n1);
+                   o.s2 = std::stof(v.substr(colon + 1), &n2);
+                   if (n1 != colon || n2 != v.size() - colon - 1) throw std::invalid_argument(v);
+               } catch (const std::exception&) {
+                   throw CLI::ValidationError("--step-range",
+                                              "expected S1:S2, two numbers, got '" + v + "'");
+               }
+           },
+           "Small-step sizes S1:S2 of Kelemen's perturbation (default 0.0009765625:0.015625)");
+    sub.add_option_function<std::string>(
+           "--large-steps",
+           [&o](const std::string& v) { o.large_step_mis = v == "mis"; },
+           "How large steps are splatted: mis (as independent samples, ALGORITHM.md §3.1; "
+           "default) or plain (Kelemen's expected values only)")
+        ->check(CLI::IsMember({"mis", "plain"}));
+    sub.add_option_function<std::string>(
+           "--b-from",
+           [&o](const std::string& v) { o.b_from_large_steps = v == "all"; },
+           "Samples that estimate the normalisation b: all (bootstrap and every large step; "
+           "default) or bootstrap")
+        ->check(CLI::IsMember({"all", "bootstrap"}));
     sub.add_option("--plarge", o.p_large, "Probability of a large step (default 0.3)")
         ->check(CLI::Range(0.0, 1.0));
     sub.add_option("--pflip", o.p_flip,

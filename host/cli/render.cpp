@@ -132,11 +132,15 @@ int run_render(const RenderCli& c) {
     if (!c.o.quiet) {
         double total =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+        auto b_err = out.metadata.find("mltedit:b_relative_error");
+        std::string b_note = b_err == out.metadata.end()
+                                 ? ""
+                                 : fmt::format(", b ±{:.2g} %", 100 * std::stod(b_err->second));
         fmt::print(stderr,
-                   "wrote {} and {} ({}x{}, {} spp, render {:.2f} s, {:.3f} M paths/s, "
+                   "wrote {} and {} ({}x{}, {} spp, render {:.2f} s, {:.3f} M paths/s{}, "
                    "total {:.2f} s)\n",
                    exr, png, img.width, img.height, img.spp, img.seconds,
-                   img.paths / img.seconds * 1e-6, total);
+                   img.paths / img.seconds * 1e-6, b_note, total);
     }
     return 0;
 }

@@ -117,6 +117,14 @@ std::string take_output(const RerenderOutput& r, Image& out) {
     std::string summary;
     for (const auto& [stage, sec] : r.seconds)
         summary += fmt::format("{}{} {:.2f} s", summary.empty() ? "" : ", ", stage, sec);
+    // b's relative standard error of each chain that ran (ALGORITHM.md §3.1).
+    for (const char* step : {"step1_", "step2_", ""}) {
+        auto it = r.metadata.find(fmt::format("mltedit:{}b_relative_error", step));
+        if (it != r.metadata.end())
+            summary += fmt::format(", {}b ±{:.2g} %",
+                                   *step ? fmt::format("step {} ", step[4]) : "",
+                                   100 * std::stod(it->second));
+    }
     return summary;
 }
 

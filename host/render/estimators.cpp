@@ -77,7 +77,7 @@ std::vector<float> per_sample_variance(const MltResult& r, const std::vector<flo
     return var;
 }
 
-double bootstrap_relative_variance(double sum, double sum2, uint32_t n) {
+double bootstrap_relative_variance(double sum, double sum2, double n) {
     // Var(mean I) / mean(I)² with Var(mean I) = (E[I²] - mean²) / N: b's relative variance.
     double mean = sum / n;
     return mean > 0 ? (sum2 / n - mean * mean) / (n * mean * mean) : 0;

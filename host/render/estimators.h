@@ -42,7 +42,7 @@ std::vector<float> per_sample_variance(const MltResult& r, const std::vector<flo
 
 // Var(I) / (N mean(I)²) from N bootstrap values' Σ I and Σ I²: the relative variance of the
 // normalisation b = |R| mean(I); 0 when mean(I) = 0.
-double bootstrap_relative_variance(double sum, double sum2, uint32_t n);
+double bootstrap_relative_variance(double sum, double sum2, double n);
 
 // Var(H_M + <D>) = V_H + V_D (H_M and <D> are independent); var_h empty: H_M taken as exact.
 std::vector<float> variance_of_sum(const std::vector<float>& var_h,

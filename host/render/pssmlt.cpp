@@ -42,12 +42,24 @@ int default_chain_count(double total_mutations, int batches) {
     return std::max(batches, chains / batches * batches);
 }
 
+int default_bootstrap_count(uint32_t pixels) {
+    return (int)std::min<uint64_t>(1u << 30, std::max<uint64_t>(100000, 4ull * pixels));
+}
+
+double MltResult::b_relative_error() const {
+    if (b_relvar.empty()) return 0;
+    double sum = 0;
+    for (double v : b_relvar)
+        sum += v;
+    return std::sqrt(sum) / (double)b_relvar.size();
+}
+
 namespace {
 
 // The device memory of one run: chain state (counted in MltResult::state_bytes) and the films.
 struct ChainBuffers {
-    cl::Buffer importance, targets, start, u_cur, u_prop, states, stats, film_a, film_b, visits,
-        moments;
+    cl::Buffer importance, targets, start, u_cur, u_prop, states, stats, film_a, film_b, film_s,
+        visits, moments;
 };
 
 // One run of the K batches of chains (ALGORITHM.md §3), in the order run_mlt calls its steps.
@@ -63,6 +75,11 @@ struct ChainRun {
     int K = 0, chains = 0;
     bool pair = false;
     MltParams p{};
+    std::vector<double> pool_sum; // per batch, over its bootstrap pool
+    // Pooled over all batches' pools, per sample: Var(I) (what a large step's I has) and the
+    // stratified pool's variance (collapsed strata, from pairs of neighbouring tiles), for the
+    // weights of b-hat_k (estimate_b), and mean(I).
+    double var_iid = 0, var_stratified = 0, pool_mean = 0;
     ChainBuffers buf;
     MltResult res;
 
@@ -76,6 +93,7 @@ struct ChainRun {
     void fill_params();
     std::vector<uint32_t> choose_starts(const std::vector<float>& pool);
     void init_chains();
+    void estimate_b();
     void resolve_films();
     void resolve_moments();
 };
@@ -84,8 +102,10 @@ struct ChainRun {
 void ChainRun::plan() {
     if (o.batches < 1) throw std::invalid_argument("--batches must be at least 1");
     if (!(o.spp > 0)) throw std::invalid_argument("--spp must be positive");
-    if (o.p_large < 0 || o.p_large > 1 || o.p_flip < 0 || o.p_flip > 1)
+    if (!(o.p_large >= 0 && o.p_large <= 1 && o.p_flip >= 0 && o.p_flip <= 1))
         throw std::invalid_argument("--plarge and --pflip must lie in [0, 1]");
+    if (!(o.s1 > 0 && o.s1 <= o.s2 && o.s2 < 1))
+        throw std::invalid_argument("--step-range S1:S2 needs 0 < S1 <= S2 < 1");
     const SceneInfo& info = scene.info;
     pixels = info.width * info.height;
     dims = MLT_NUM_DIMS(info.max_depth);
@@ -100,7 +120,15 @@ void ChainRun::plan() {
     if ((double)mpc * (2.0 * dims + 4) >= 4294967296.0)
         throw std::invalid_argument(fmt::format(
             "{} mutations per chain exceed one chain's random stream: use more --chains", mpc));
-    boot = (uint32_t)std::max(1, o.bootstrap / K);
+    // The pool of each batch is stratified over a strata_w x strata_h grid of the image with as
+    // many tiles as it has samples (at most one per pixel), then rounded up to whole grids.
+    const uint32_t want =
+        (uint32_t)std::max(1, (o.bootstrap > 0 ? o.bootstrap : default_bootstrap_count(pixels)) / K);
+    const double W = info.width, H = info.height;
+    p.strata_w = (uint32_t)std::clamp(std::floor(std::sqrt(want * W / H)), 1.0, W);
+    p.strata_h = (uint32_t)std::clamp(std::floor((double)want / p.strata_w), 1.0, H);
+    const uint32_t grid = p.strata_w * p.strata_h;
+    boot = (want + grid - 1) / grid * grid;
     if (!o.importance.empty() && o.importance.size() != pixels)
         throw std::invalid_argument("importance image has the wrong size");
     pair = o.target == MLT_TARGET_PAIR;
@@ -118,11 +146,13 @@ void ChainRun::fill_params() {
     p.pixels = pixels;
     p.p_large = o.p_large;
     p.p_flip = o.p_flip;
-    p.s1 = 1.0f / 1024.0f;
-    p.s2 = 1.0f / 64.0f;
-    // Splat components are bounded by 2 / 0.0722 < 32 (mlt_chain.h). With at most 2 splats per
-    // mutation, |film| <= 2 * cpb * mpc * 32 * scale, kept below 2^62.
-    p.splat_bound = 32.0f;
+    p.s1 = o.s1;
+    p.s2 = o.s2;
+    p.splat = 1;
+    // Splat components are bounded by 2 / 0.0722 < 32 (mlt_chain.h), times a weight of at most 2
+    // (a + 1 for a large step, §3.1). With at most 2 splats per mutation, |film| <=
+    // 2 * cpb * mpc * 64 * scale, kept below 2^62.
+    p.splat_bound = 64.0f;
     double max_scale = std::ldexp(1.0, 62) / (2.0 * cpb * (double)mpc * p.splat_bound);
     p.fixed_scale = (float)std::ldexp(1.0, std::min(40, (int)std::floor(std::log2(max_scale))));
     // Moments are bounded by splat_bound^2 per splat (mlt_splat_moments).
@@ -147,6 +177,8 @@ void ChainRun::allocate() {
     size_t film_len = (size_t)K * pixels * 3;
     buf.film_a = device_buffer<cl_long>(device, film_len, bytes);
     buf.film_b = device_buffer<cl_long>(device, pair ? film_len : 1, bytes);
+    buf.film_s = device_buffer<cl_long>(
+        device, o.large_step_mis && o.p_large > 0 ? film_len * (pair ? 2 : 1) : 1, bytes);
     buf.visits = device_buffer<uint32_t>(device, pixels, bytes);
     const size_t moments_len = o.per_sample ? (size_t)K * pixels * MLT_MOMENTS_PER_PIXEL : 1;
     buf.moments = device_buffer<cl_long>(device, moments_len, bytes);
@@ -164,8 +196,8 @@ void ChainRun::allocate() {
 std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool) {
     const double R = scene.info.num_scenes;
     std::vector<uint32_t> start_index(chains);
-    res.b.resize(K);
-    res.bootstrap_var.resize(K);
+    pool_sum.assign(K, 0);
+    double all = 0, all2 = 0, pairs = 0;
     for (int k = 0; k < K; ++k) {
         std::vector<double> cdf(boot);
         double sum = 0, sum2 = 0;
@@ -175,14 +207,28 @@ std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool) {
             sum2 += v * v;
             cdf[i] = sum;
         }
-        res.b[k] = R * (sum / boot);
-        res.bootstrap_var[k] = bootstrap_relative_variance(sum, sum2, boot);
+        pool_sum[k] = sum;
+        all += sum;
+        all2 += sum2;
+        // Samples 2m and 2m + 1 lie in neighbouring tiles: E (I_a - I_b)^2 >= Var_a + Var_b.
+        for (uint32_t i = 0; i + 1 < boot; i += 2) {
+            double d = (double)pool[(size_t)k * boot + i] - pool[(size_t)k * boot + i + 1];
+            pairs += d * d;
+        }
         for (uint32_t c = 0; c < cpb; ++c) {
             double u = hash_uniform(rng_key(MLT_RNG_START, o.seed, (uint)k, c), 0u) * sum;
             size_t i = std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin();
             start_index[(size_t)k * cpb + c] = (uint32_t)std::min<size_t>(i, boot - 1);
         }
     }
+    // b' of the splat weights, fixed before the chains run: the pooled bootstrap of all batches
+    // (ALGORITHM.md §3.1, rule 1). lambda b' = (p_large / |R|) b' = p_large mean(I).
+    const double n_all = (double)K * boot;
+    pool_mean = all / n_all;
+    res.b_weights = R * pool_mean;
+    var_iid = std::max(0.0, all2 / n_all - pool_mean * pool_mean);
+    var_stratified = pairs / n_all;
+    p.lambda_b = o.large_step_mis ? (float)(o.p_large * all / ((double)K * boot)) : 0.0f;
     return start_index;
 }
 
@@ -234,39 +280,95 @@ void ChainRun::run() {
         .buffer<ChainState>(buf.states)
         .buffer<cl_long>(buf.film_a)
         .buffer<cl_long>(buf.film_b)
+        .buffer<cl_long>(buf.film_s)
         .buffer<uint32_t>(buf.stats)
         .buffer<uint32_t>(buf.visits)
         .buffer<cl_long>(buf.moments)
         .done();
     uint32_t per_launch = std::max<uint32_t>(1, (1u << 20) / (uint32_t)chains);
     Progress progress("mlt", o.quiet);
-    for (uint32_t done = 0; done < mpc;) {
-        p.mutations = std::min(per_launch, mpc - done);
+    // Burn-in first (splat = 0): the chains move from their bootstrap starts, nothing is splatted.
+    const uint32_t all = o.burnin + mpc;
+    for (uint32_t done = 0; done < all;) {
+        p.splat = done >= o.burnin ? 1u : 0u;
+        p.mutations = std::min(per_launch, (p.splat ? all : o.burnin) - done);
         step_args.reset(params_arg, p);
         run_kernel_1d(device, ks, chains);
         done += p.mutations;
-        progress.update((double)done / mpc, fmt::format("{}/{} mutations per chain", done, mpc));
+        progress.update((double)done / all, fmt::format("{}/{} mutations per chain", done, all));
     }
     progress.done();
     res.seconds_chains = seconds_since(t0);
 }
 
-// X_k = b_k / spp_k * (sum of splats) / scale.
+// b-hat_k = |R| mean(I) from batch k's own bootstrap pool and, with b_from_large_steps, its own
+// large-step proposals (ALGORITHM.md §3.1, rule 3), each an unbiased estimate of mean(I). They
+// are combined by inverse variance: the pool's is stratified (var_stratified per sample), a large
+// step's is not (var_iid). The weights come from the pooled bootstrap of all batches, fixed as b'
+// is, so b-hat_k stays linear in batch k's own samples. The large-step sums come per chain, in
+// chain order: deterministic.
+void ChainRun::estimate_b() {
+    const double R = scene.info.num_scenes;
+    std::vector<ChainState> st(chains);
+    device.queue().enqueueReadBuffer(buf.states, CL_TRUE, 0, st.size() * sizeof(ChainState),
+                                     st.data());
+    std::vector<uint32_t> counts((size_t)chains * MLT_STAT_COUNT);
+    device.queue().enqueueReadBuffer(buf.stats, CL_TRUE, 0, counts.size() * sizeof(uint32_t),
+                                     counts.data());
+    res.b.resize(K);
+    res.b_relvar.resize(K);
+    for (int k = 0; k < K; ++k) {
+        double large = 0, n_large = 0;
+        if (o.b_from_large_steps)
+            for (uint32_t c = (uint32_t)k * cpb; c < (uint32_t)(k + 1) * cpb; ++c) {
+                large += (double)st[c].large_sum - (double)st[c].large_comp;
+                n_large += counts[(size_t)c * MLT_STAT_COUNT + MLT_STAT_LARGE_PROPOSED];
+            }
+        // Precisions (inverse variances of the two means); a zero variance takes all the weight.
+        double prec_pool = var_stratified > 0 ? boot / var_stratified : HUGE_VAL;
+        double prec_large = n_large > 0 && var_iid > 0 ? n_large / var_iid : 0;
+        double w_large = std::isinf(prec_pool) ? 0 : prec_large / (prec_pool + prec_large);
+        double mean = (1 - w_large) * pool_sum[k] / boot + (w_large > 0 ? w_large * large / n_large : 0);
+        res.b[k] = R * mean;
+        double var = std::isinf(prec_pool) ? 0 : 1 / (prec_pool + prec_large);
+        res.b_relvar[k] = pool_mean > 0 ? var / (pool_mean * pool_mean) : 0;
+    }
+}
+
+// X_k = (b' / spp_k) (A + (b-hat_k / b' - 1) S) / scale (ALGORITHM.md §3.1, rule 3): A the
+// splats, S their sensitivity to b'. Without large-step weights S = A, so X_k = b-hat_k / spp_k A,
+// §3's plain resolve. A batch with b' = 0 contributes 0 (§3).
 void ChainRun::resolve_films() {
+    estimate_b();
     const size_t film_len = (size_t)K * pixels * 3;
-    std::vector<cl_long> fa(film_len), fb(pair ? film_len : 0);
-    device.queue().enqueueReadBuffer(buf.film_a, CL_TRUE, 0, film_len * sizeof(cl_long), fa.data());
-    if (pair)
-        device.queue().enqueueReadBuffer(buf.film_b, CL_TRUE, 0, film_len * sizeof(cl_long),
-                                         fb.data());
+    auto read = [&](const cl::Buffer& b, size_t n) {
+        std::vector<cl_long> v(n);
+        device.queue().enqueueReadBuffer(b, CL_TRUE, 0, n * sizeof(cl_long), v.data());
+        return v;
+    };
+    std::vector<cl_long> fa = read(buf.film_a, film_len);
+    std::vector<cl_long> fb = pair ? read(buf.film_b, film_len) : std::vector<cl_long>();
+    const bool has_s = p.lambda_b > 0.0f;
+    std::vector<cl_long> fs = has_s ? read(buf.film_s, film_len * (pair ? 2 : 1))
+                                    : std::vector<cl_long>();
     res.film_a.assign(K, std::vector<float>(pixels * 3));
     if (pair) res.film_b.assign(K, std::vector<float>(pixels * 3));
+    const double bw = res.b_weights;
     for (int k = 0; k < K; ++k) {
-        double f = res.b[k] / res.spp_per_batch / p.fixed_scale;
-        for (size_t i = 0; i < (size_t)pixels * 3; ++i) {
-            res.film_a[k][i] = (float)(fa[(size_t)k * pixels * 3 + i] * f);
-            if (pair) res.film_b[k][i] = (float)(fb[(size_t)k * pixels * 3 + i] * f);
-        }
+        const double scale = (has_s ? bw : res.b[k]) / res.spp_per_batch / p.fixed_scale;
+        const double corr = has_s && bw > 0 ? res.b[k] / bw - 1.0 : 0.0;
+        for (uint32_t j = 0; j < pixels; ++j)
+            for (int c = 0; c < 3; ++c) {
+                const size_t i = (size_t)k * pixels * 3 + (size_t)j * 3 + c;
+                double a = (double)fa[i], b = pair ? (double)fb[i] : 0.0;
+                if (has_s) {
+                    const size_t si = (size_t)k * pixels * (pair ? 6 : 3) + (size_t)j * (pair ? 6 : 3) + c;
+                    a += corr * (double)fs[si];
+                    if (pair) b += corr * (double)fs[si + 3];
+                }
+                res.film_a[k][(size_t)j * 3 + c] = (float)(a * scale);
+                if (pair) res.film_b[k][(size_t)j * 3 + c] = (float)(b * scale);
+            }
     }
 }
 
@@ -311,6 +413,25 @@ MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene&
     return run.resolve();
 }
 
+void record_chain_metadata(const MltResult& r, bool two_scenes, const std::string& prefix,
+                           std::map<std::string, std::string>& metadata) {
+    const std::string key = "mltedit:" + prefix;
+    metadata[key + "acceptance_large"] =
+        fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_LARGE_PROPOSED));
+    metadata[key + "acceptance_small"] =
+        fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_SMALL_PROPOSED));
+    if (two_scenes)
+        metadata[key + "acceptance_flip"] =
+            fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_FLIP_PROPOSED));
+    metadata[key + "clamped_splats"] = std::to_string(r.stats.counts[MLT_STAT_CLAMPED]);
+    std::string bs;
+    for (double b : r.b)
+        bs += fmt::format("{}{:.6g}", bs.empty() ? "" : " ", b);
+    metadata[key + "b"] = bs;
+    metadata[key + "b_weights"] = fmt::format("{:.6g}", r.b_weights);
+    metadata[key + "b_relative_error"] = fmt::format("{:.3g}", r.b_relative_error());
+}
+
 RenderedImage render_mlt_image(Device& device, const cl::Program& program, const DeviceScene& scene,
                                const MltOptions& options,
                                std::map<std::string, std::string>& metadata) {
@@ -329,18 +450,7 @@ RenderedImage render_mlt_image(Device& device, const cl::Program& program, const
     metadata["mltedit:chains"] = std::to_string(r.chains);
     metadata["mltedit:batches"] = std::to_string(r.batches);
     metadata["mltedit:mutations_per_pixel_per_batch"] = fmt::format("{:.4g}", r.spp_per_batch);
-    metadata["mltedit:acceptance_large"] =
-        fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_LARGE_PROPOSED));
-    metadata["mltedit:acceptance_small"] =
-        fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_SMALL_PROPOSED));
-    if (scene.info.num_scenes == 2)
-        metadata["mltedit:acceptance_flip"] =
-            fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_FLIP_PROPOSED));
-    metadata["mltedit:clamped_splats"] = std::to_string(r.stats.counts[MLT_STAT_CLAMPED]);
-    std::string bs;
-    for (double b : r.b)
-        bs += fmt::format("{}{:.6g}", bs.empty() ? "" : " ", b);
-    metadata["mltedit:b"] = bs;
+    record_chain_metadata(r, scene.info.num_scenes == 2, "", metadata);
     if (r.stats.counts[MLT_STAT_CLAMPED] > 0)
         fmt::print(stderr, "warning: {} splat components exceeded the bound and were clamped\n",
                    r.stats.counts[MLT_STAT_CLAMPED]);

@@ -22,9 +22,18 @@ struct MltOptions {
     double spp = 16;        // mutations per pixel, all batches together
     int chains = 0;         // all batches together; 0 = default (see default_chain_count)
     int batches = 8;        // K
-    int bootstrap = 100000; // N_b, all batches together
+    int bootstrap = 0;      // N_b, all batches together; 0 = default_bootstrap_count
     float p_large = 0.3f;
     float p_flip = 0.1f;
+    // Kelemen's small-step range [s1, s2] (ALGORITHM.md §3).
+    float s1 = 1.0f / 1024.0f, s2 = 1.0f / 64.0f;
+    // ALGORITHM.md §3.1: large steps splatted as independent samples (the balance heuristic
+    // between the chain and the uniform density), and b-hat_k from the batch's large steps as
+    // well as its bootstrap pool, with the first-order correction that keeps batches
+    // independent. Both off: plain Kelemen with b_k from the pool alone (§3).
+    bool large_step_mis = true;
+    bool b_from_large_steps = true;
+    uint32_t burnin = 0; // mutations per chain run before the first splat
     uint32_t seed = 0;
     bool quiet = false;
     // MLT_TARGET_PAIR: the pixel factor Y(|D~_j|) + eps of Q (one float per pixel); empty = 1.
@@ -45,9 +54,11 @@ struct MltResult {
     // Per batch k, per pixel rgb: X_k of film A (and film B for the pair target), already scaled
     // by b_k / spp_k (ALGORITHM.md §3).
     std::vector<std::vector<float>> film_a, film_b;
-    std::vector<double> b; // per batch normalisation b_k
-    std::vector<double>
-        bootstrap_var;            // per batch Var(I) / (N_b,k mean(I)^2): relative variance of b_k
+    std::vector<double> b; // per batch normalisation b-hat_k (pool and large steps, §3.1)
+    std::vector<double> b_relvar; // per batch Var(I) / (n_k mean(I)^2): relative variance of b_k
+    double b_weights = 0;         // b', the pooled bootstrap's b that the splat weights used
+    // Relative standard error of the image's scale: of mean_k b-hat_k, from the per-batch sums.
+    double b_relative_error() const;
     double spp_per_batch = 0;     // mutations per pixel of one batch (spp_k)
     std::vector<uint32_t> visits; // per pixel: chain states after each step, all batches
     // per_sample: per batch, MLT_MOMENTS_PER_PIXEL doubles per pixel: n = sum w, then
@@ -65,6 +76,10 @@ struct MltResult {
 // mutations, rounded down to a multiple of the batch count.
 int default_chain_count(double total_mutations, int batches);
 
+// The default bootstrap pool, all batches together: 100000, or 4 samples per pixel where that is
+// more, so that start states and b' keep pace with the image size.
+int default_bootstrap_count(uint32_t pixels);
+
 // One run of the chains: check the options and size the run, allocate the device buffers,
 // bootstrap (b_k and the start states), run the chains, resolve the films into MltResult.
 MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene& scene,
@@ -74,6 +89,12 @@ MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene&
 // PSSMLT) and MLT_TARGET_DIFFERENCE (the two-scene difference D = F - H): the batch mean and its
 // batch-means variance, with chain statistics (acceptance rates, chains, batches, b) added to
 // `metadata`.
+// The chain statistics of one run into `metadata`, keys "mltedit:<prefix>...": acceptance per
+// step type (large, small, and flip in two-scene mode), clamped splats, b-hat_k per batch, b' of
+// the weights, and b's relative standard error (ALGORITHM.md §3.1).
+void record_chain_metadata(const MltResult& r, bool two_scenes, const std::string& prefix,
+                           std::map<std::string, std::string>& metadata);
+
 struct RenderedImage;
 RenderedImage render_mlt_image(Device& device, const cl::Program& program, const DeviceScene& scene,
                                const MltOptions& options,

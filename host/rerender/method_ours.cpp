@@ -75,8 +75,7 @@ ControlVariate control_variate(const RerenderInput& in, const RerenderOptions& o
         out.cv_batches.push_back(add(in.source.rgb, d));
     out.cv = add(in.source, out.difference.rgb);
     out.seconds["step 1"] = seconds_since(t);
-    out.metadata["mltedit:step1_acceptance_small"] =
-        fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_SMALL_PROPOSED));
+    record_chain_metadata(r, true, "step1_", out.metadata);
     double b1 = 0;
     for (double b : r.b)
         b1 += b;

@@ -25,10 +25,7 @@ void record_step2_batches(const RerenderInput& in, const MltResult& r, const Ste
     for (const std::vector<float>& d : b.d)
         out.reuse_batches.push_back(add(in.source.rgb, d));
     out.rerender_batches = b.f;
-    out.metadata["mltedit:step2_acceptance_small"] =
-        fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_SMALL_PROPOSED));
-    out.metadata["mltedit:step2_acceptance_flip"] =
-        fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_FLIP_PROPOSED));
+    record_chain_metadata(r, true, "step2_", out.metadata);
     std::vector<float> visits(r.visits.size());
     for (size_t p = 0; p < visits.size(); ++p)
         visits[p] = (float)r.visits[p];

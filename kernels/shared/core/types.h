@@ -223,7 +223,7 @@ typedef struct {
     2u // step 2: I = Q0 * importance[j], Q0 = (Y(C^h) + Y(C^f)) / 2;
        // splat C^f / Q0 into film A and C^h / Q0 into film B
 
-// Parameters of one launch of the chain kernels, 64 bytes.
+// Parameters of one launch of the chain kernels, 80 bytes.
 typedef struct {
     uint seed;
     uint target; // MLT_TARGET_*
@@ -240,13 +240,21 @@ typedef struct {
     float splat_bound;  // |splat component| above this is clamped and counted
     uint per_sample;    // 1: also accumulate the moments film (--variance per-sample)
     float moment_scale; // moments -> 64-bit fixed point (bounded by splat_bound^2)
+    // lambda * b' = p_large * mean(I) of the pooled bootstrap, fixed before the chains run: the
+    // large steps' density in the balance heuristic of ALGORITHM.md §3.1, in units of I. 0 gives
+    // plain Kelemen splats (a for the proposal, 1 - a for the current state, each C / I).
+    float lambda_b;
+    uint splat;   // 0: burn-in launch, the chains move but splat nothing
+    // The bootstrap's raster strata: sample i of a batch lies in tile i mod (strata_w * strata_h)
+    // of a strata_w x strata_h grid over the image (mlt_stratified_raster).
+    uint strata_w, strata_h;
 } MltParams;
 
 // The moments film of `--variance per-sample`: per pixel, sums of w, w x^2, w y^2 and w x y over
 // the splats, x the film-A value and y the film-B value (0 for the single-film targets).
 #define MLT_MOMENTS_PER_PIXEL 10u
 
-// The current state of one chain, 48 bytes (its sample vector lives in a separate buffer).
+// The current state of one chain, 64 bytes (its sample vector lives in a separate buffer).
 typedef struct {
     float c_s[3];     // C^h of the current state (scene S; the only one in single-scene mode)
     float target;     // I of the current state
@@ -254,7 +262,10 @@ typedef struct {
     uint pixel;       // j(u) of the current state
     uint scene;       // r of the current state (two-scene mode), else 0
     uint rng_counter; // draws used so far from the chain's stream rng_key3(seed, batch, chain)
-    uint pad[2];
+    // Sums over the chain's large-step proposals, each an independent uniform sample of I
+    // (ALGORITHM.md §3.1): sum I, Kahan-compensated by large_comp, for b-hat_k.
+    float large_sum, large_comp;
+    uint pad[4];
 } ChainState;
 
 // Per-chain counters, summed by the host: X(name) is counter MLT_STAT_<name>, numbered from 0 in
@@ -312,8 +323,8 @@ typedef struct {
     X(Light, 80)                                                                                   \
     X(SceneInfo, 128)                                                                              \
     X(PtPass, 16)                                                                                  \
-    X(MltParams, 64)                                                                               \
-    X(ChainState, 48)                                                                              \
+    X(MltParams, 80)                                                                               \
+    X(ChainState, 64)                                                                              \
     X(NlmParams, 32)
 
 #endif // MLTEDIT_TYPES_H

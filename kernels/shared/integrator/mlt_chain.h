@@ -6,11 +6,14 @@
 // is a = min(1, I(u', r') / I(u, r)). Small steps use Kelemen's exponential perturbation with
 // s1 = 1/1024, s2 = 1/64, wrapped into [0, 1).
 //
-// Splats are expected values: the proposal with weight a, the current state with 1 - a, each as
-// C(state) / I(state). Because I is a luminance of the splatted quantity, every component of
-// C / I is bounded (by 1 / 0.0722 for I = Y(c), and twice that for the pair target), so a fixed
-// point accumulator with a scale chosen by the host from the number of splats cannot overflow;
-// anything beyond MltParams.splat_bound is clamped and counted all the same.
+// Splats are expected values: the proposal with weight a (a + 1 for a large step under
+// ALGORITHM.md §3.1), the current state with 1 - a, each as C(state) / I(state) times
+// m = I / (I + lambda b') <= 1 (§3.1's balance heuristic between the chain and the large steps;
+// m = 1 for plain Kelemen). Because I is a luminance of the splatted quantity, every component of
+// C / I is bounded (by 1 / 0.0722 for I = Y(c), and twice that for the pair target); with the
+// weights of one step summing to at most 2, a fixed point accumulator with a scale chosen by the
+// host from the number of splats cannot overflow; anything beyond MltParams.splat_bound is
+// clamped and counted all the same.
 #ifndef MLTEDIT_MLT_CHAIN_H
 #define MLTEDIT_MLT_CHAIN_H
 
@@ -35,6 +38,19 @@ MLT_FN float mlt_mutate(float x, float s1, float s2, float u1, float u2) {
 
 MLT_FN float3 abs3(float3 v) {
     return fabs(v);
+}
+
+// Raster dimensions (u0, u1) of bootstrap sample i: uniform within tile i mod (gw * gh) of a
+// gw x gh grid over [0, 1)^2, from the sample's own dimensions 0 and 1. Every batch's pool covers
+// each tile equally often, so it is a stratified estimate of mean(I) (b without the variance
+// between pixels, which a visible light makes dominant) and, drawn from in proportion to I, still
+// an exactly unbiased start (each stratum weighted by its area).
+MLT_FN float2 mlt_stratified_raster(ulong key, uint i, uint gw, uint gh) {
+    uint g = i % (gw * gh);
+    float u0 = ((float)(g % gw) + hash_uniform(key, 0u)) / (float)gw;
+    float u1 = ((float)(g / gw) + hash_uniform(key, 1u)) / (float)gh;
+    const float below_one = 0.99999994f; // rounding may reach 1; the domain is [0, 1)
+    return make_float2(fmin(u0, below_one), fmin(u1, below_one));
 }
 
 // Pixel index j(u) of raster position (u0 * width, u1 * height).
