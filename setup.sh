@@ -52,7 +52,7 @@ test)
     scratch=$(mktemp -d)
     trap 'rm -rf "$scratch"' EXIT
     MLTEDIT_CACHE_DIR=$scratch POCL_CACHE_DIR=$scratch/pocl \
-        bench/quality.py --quick --baselines pssmlt,rjn16-mlt --build build
+        bench/quality.py --quick --build build
     ;;
 build)
     install_missing

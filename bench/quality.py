@@ -17,8 +17,8 @@ time per stage, and each method's RMSE extrapolated to the wall time ours took (
 --quick runs the Cornell-box gold edit at 64x64 on the committed references of bench/refs/ (see
 its README) and exits 1 unless ours' RMSE is below 0.9 x the best of --baselines (default pssmlt,
 rjn16 and rjn16-mlt; mean of 3 seeds, equal spp): a check of the methods' ordering, not of
-timing. .ci/run uses --baselines pssmlt,rjn16-mlt, with ours / rjn16 bounded by 1.15 instead,
-because at 64x64 ours only matches RJN16 (bench/README.md gives the figures)."""
+timing. .ci/run runs it with the defaults, the bound issue 5 asked for (bench/README.md gives the
+figures). With --baselines that leave rjn16 out, ours / rjn16 is bounded by --quick-rjn16."""
 
 import json
 import os

@@ -56,9 +56,9 @@ TEST_CASE("PSSMLT and path tracing converge to the same image", "[pssmlt]") {
 
 TEST_CASE("the image-mean test rejects a PSSMLT image that is off by 25 percent", "[pssmlt]") {
     // The same comparison must be able to fail: scale the estimate and expect a rejection. Its
-    // power is limited by the batches' normalisations b_k, whose relative spread with 6 250
-    // bootstrap samples per batch is about 15% on this box (the directly seen light dominates
-    // Var(I)); the batch-means variance includes that spread, as it must.
+    // power is limited by the batches' normalisations b_k; their spread (from 6 250 stratified
+    // bootstrap samples and the large steps per batch, tests/test_normalisation.cpp) is in the
+    // batch-means variance, as it must be.
     SceneDesc box = test::cornell_box();
     RenderedImage ref = test::render_desc(box, 1024, 12, small_box());
     MltOptions o;

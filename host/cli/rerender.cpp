@@ -28,6 +28,7 @@ struct RerenderCli {
     bool force_source = false, no_shortcut = false;
     MltOptions mlt;
     NlmOptions nlm;
+    double importance_noise = 0.25;
 };
 
 void add_rerender_options(CLI::App& sub, RerenderCli& c) {
@@ -59,6 +60,10 @@ void add_rerender_options(CLI::App& sub, RerenderCli& c) {
     sub.add_option("--nlm-patch", c.nlm.patch_radius, "NL-means patch radius (1: 3x3)")
         ->check(CLI::Range(0, 8));
     sub.add_option("--nlm-k", c.nlm.k, "NL-means k (0.45)")->check(CLI::PositiveNumber);
+    sub.add_option("--importance-noise", c.importance_noise,
+                   "Ours: step 2's pixel factor adds K x the source's standard error to Y|D~| "
+                   "(default 0.25)")
+        ->check(CLI::NonNegativeNumber);
 }
 
 // N1 and N2 from --split and --spp (default 256, half and half), checked against the method.
@@ -96,6 +101,7 @@ RerenderOptions rerender_options(const RerenderCli& c, const RerenderMethodInfo&
     ro.mlt = c.mlt;
     ro.nlm = c.nlm;
     ro.variance = c.variance == "per-sample" ? VarianceMode::PerSample : VarianceMode::Batch;
+    ro.importance_noise = c.importance_noise;
     return ro;
 }
 

@@ -1,9 +1,13 @@
 // pssmlt.h: runs the Metropolis chains of kernels/pssmlt.cl (ALGORITHM.md §3) and resolves their
 // fixed-point films into per-batch images.
 //
-// K batches of chains run side by side in every launch; each batch has its own bootstrap pool,
-// normalisation b_k = |R| * mean(I) and films, so the batch images X_k are independent and the
-// variance of their mean is estimated from the batches (ALGORITHM.md §5, host/render/estimators.h).
+// K batches of chains run side by side in every launch; each batch has its own bootstrap pool
+// (stratified over the raster), films and normalisation b-hat_k = |R| * mean(I) from its pool and
+// its large steps, so the batch images X_k are independent and the variance of their mean is
+// estimated from the batches (ALGORITHM.md §5, host/render/estimators.h). The splat weights use
+// a b' pooled over all batches' bootstraps and fixed before the chains run; each batch image is
+// corrected to first order for b-hat_k / b' (ALGORITHM.md §3.1), which keeps the batches
+// independent.
 #pragma once
 
 #include "host/cl/device.h"

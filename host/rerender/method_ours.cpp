@@ -15,14 +15,19 @@
 namespace mltedit {
 namespace {
 
-// The step-2 importance factor per pixel (ALGORITHM.md §4): a 3x3 box blur of Y(|D|) plus
+// The step-2 importance factor per pixel (ALGORITHM.md §4): a 3x3 box blur of Y(|D|) (plus
+// `noise` x sqrt(Y(Var<H>_M)), RerenderOptions::importance_noise) plus
 // eps = max(0.01 mean, 1e-3 mean Y(H_M)).
-std::vector<float> step2_importance(const RgbImage& difference, const RgbImage& source) {
+std::vector<float> step2_importance(const RgbImage& difference, const SourceImage& source,
+                                    double noise) {
     const int width = difference.width, height = difference.height;
     const size_t pixels = difference.pixels();
     std::vector<float> y(pixels), blurred(pixels);
-    for (size_t p = 0; p < pixels; ++p)
+    for (size_t p = 0; p < pixels; ++p) {
         y[p] = pixel_abs_luminance(difference.rgb, p);
+        if (noise > 0 && !source.variance.empty())
+            y[p] += (float)(noise * std::sqrt(std::max(0.0f, pixel_luminance(source.variance, p))));
+    }
     double mean_blur = 0, mean_h = 0;
     for (int py = 0; py < height; ++py) {
         for (int px = 0; px < width; ++px) {
@@ -130,7 +135,8 @@ RerenderOutput rerender_ours(const RerenderInput& in, const RerenderOptions& o) 
     ControlVariate cv = control_variate(in, o, out); // F^CV = H_M + <D>_N1
     // Q's pixel factor from D~; where nothing differs anywhere step 1 looked (b1 = 0), Q = Q0.
     const std::vector<float> importance = cv.any_difference
-                                              ? step2_importance(out.difference, in.source)
+                                              ? step2_importance(out.difference, in.source,
+                                                                 o.importance_noise)
                                               : std::vector<float>(out.cv.pixels(), 1.0f);
     if (!(o.n2 > 0)) {
         cv_alone(in, cv, importance, out);

@@ -41,6 +41,10 @@ struct RerenderOptions {
     MltOptions mlt; // chains, batches, bootstrap, p_large, p_flip (target and spp are set here)
     NlmOptions nlm;
     VarianceMode variance = VarianceMode::Batch;
+    // Step 2's pixel factor adds this times the source's own standard error, sqrt(Y(Var<H>_M)),
+    // to Y|D~| (ours only): step 2 then also samples where H_M is noisy, so that the re-render
+    // estimate can stand in for it there. Any frozen positive factor keeps step 2 unbiased.
+    double importance_noise = 0.25;
 };
 
 // The estimates are images (the output's EXR layers); pssmlt fills final_rgb and variance only.
