@@ -122,8 +122,8 @@ void ChainRun::plan() {
             "{} mutations per chain exceed one chain's random stream: use more --chains", mpc));
     // The pool of each batch is stratified over a strata_w x strata_h grid of the image with as
     // many tiles as it has samples (at most one per pixel), then rounded up to whole grids.
-    const uint32_t want =
-        (uint32_t)std::max(1, (o.bootstrap > 0 ? o.bootstrap : default_bootstrap_count(pixels)) / K);
+    const int pool = o.bootstrap > 0 ? o.bootstrap : default_bootstrap_count(pixels);
+    const uint32_t want = (uint32_t)std::max(1, pool / K);
     const double W = info.width, H = info.height;
     p.strata_w = (uint32_t)std::clamp(std::floor(std::sqrt(want * W / H)), 1.0, W);
     p.strata_h = (uint32_t)std::clamp(std::floor((double)want / p.strata_w), 1.0, H);
@@ -328,7 +328,8 @@ void ChainRun::estimate_b() {
         double prec_pool = var_stratified > 0 ? boot / var_stratified : HUGE_VAL;
         double prec_large = n_large > 0 && var_iid > 0 ? n_large / var_iid : 0;
         double w_large = std::isinf(prec_pool) ? 0 : prec_large / (prec_pool + prec_large);
-        double mean = (1 - w_large) * pool_sum[k] / boot + (w_large > 0 ? w_large * large / n_large : 0);
+        double mean = (1 - w_large) * pool_sum[k] / boot;
+        if (w_large > 0) mean += w_large * large / n_large;
         res.b[k] = R * mean;
         double var = std::isinf(prec_pool) ? 0 : 1 / (prec_pool + prec_large);
         res.b_relvar[k] = pool_mean > 0 ? var / (pool_mean * pool_mean) : 0;
@@ -362,7 +363,8 @@ void ChainRun::resolve_films() {
                 const size_t i = (size_t)k * pixels * 3 + (size_t)j * 3 + c;
                 double a = (double)fa[i], b = pair ? (double)fb[i] : 0.0;
                 if (has_s) {
-                    const size_t si = (size_t)k * pixels * (pair ? 6 : 3) + (size_t)j * (pair ? 6 : 3) + c;
+                    const size_t stride = pair ? 6 : 3;
+                    const size_t si = ((size_t)k * pixels + j) * stride + c;
                     a += corr * (double)fs[si];
                     if (pair) b += corr * (double)fs[si + 3];
                 }
