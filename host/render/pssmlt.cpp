@@ -93,8 +93,8 @@ struct ChainRun {
     void fill_params();
     std::vector<uint32_t> choose_starts(const std::vector<float>& pool);
     void init_chains();
-    void estimate_b();
-    void resolve_films();
+    void estimate_b(const std::vector<uint32_t>& counts);
+    void resolve_films(const std::vector<uint32_t>& counts);
     void resolve_moments();
 };
 
@@ -307,14 +307,11 @@ void ChainRun::run() {
 // step's is not (var_iid). The weights come from the pooled bootstrap of all batches, fixed as b'
 // is, so b-hat_k stays linear in batch k's own samples. The large-step sums come per chain, in
 // chain order: deterministic.
-void ChainRun::estimate_b() {
+void ChainRun::estimate_b(const std::vector<uint32_t>& counts) {
     const double R = scene.info.num_scenes;
     std::vector<ChainState> st(chains);
     device.queue().enqueueReadBuffer(buf.states, CL_TRUE, 0, st.size() * sizeof(ChainState),
                                      st.data());
-    std::vector<uint32_t> counts((size_t)chains * MLT_STAT_COUNT);
-    device.queue().enqueueReadBuffer(buf.stats, CL_TRUE, 0, counts.size() * sizeof(uint32_t),
-                                     counts.data());
     res.b.resize(K);
     res.b_relvar.resize(K);
     for (int k = 0; k < K; ++k) {
@@ -339,8 +336,8 @@ void ChainRun::estimate_b() {
 // X_k = (b' / spp_k) (A + (b-hat_k / b' - 1) S) / scale (ALGORITHM.md §3.1, rule 3): A the
 // splats, S their sensitivity to b'. Without large-step weights S = A, so X_k = b-hat_k / spp_k A,
 // §3's plain resolve. A batch with b' = 0 contributes 0 (§3).
-void ChainRun::resolve_films() {
-    estimate_b();
+void ChainRun::resolve_films(const std::vector<uint32_t>& counts) {
+    estimate_b(counts);
     const size_t film_len = (size_t)K * pixels * 3;
     auto read = [&](const cl::Buffer& b, size_t n) {
         std::vector<cl_long> v(n);
@@ -390,16 +387,17 @@ void ChainRun::resolve_moments() {
 }
 
 MltResult ChainRun::resolve() {
-    resolve_films();
+    // The per-chain counters, once: b-hat_k needs each batch's large-step count.
+    std::vector<uint32_t> counts((size_t)chains * MLT_STAT_COUNT);
+    device.queue().enqueueReadBuffer(buf.stats, CL_TRUE, 0, counts.size() * sizeof(uint32_t),
+                                     counts.data());
+    for (size_t i = 0; i < counts.size(); ++i)
+        res.stats.counts[i % MLT_STAT_COUNT] += counts[i];
+    resolve_films(counts);
     res.visits.resize(pixels);
     device.queue().enqueueReadBuffer(buf.visits, CL_TRUE, 0, pixels * sizeof(uint32_t),
                                      res.visits.data());
     if (o.per_sample) resolve_moments();
-    std::vector<uint32_t> st((size_t)chains * MLT_STAT_COUNT);
-    device.queue().enqueueReadBuffer(buf.stats, CL_TRUE, 0, st.size() * sizeof(uint32_t),
-                                     st.data());
-    for (size_t i = 0; i < st.size(); ++i)
-        res.stats.counts[i % MLT_STAT_COUNT] += st[i];
     return std::move(res);
 }
 
