@@ -15,14 +15,6 @@ using namespace mltedit;
 
 namespace {
 
-SceneOverrides small_box() {
-    SceneOverrides ov;
-    ov.width = 32;
-    ov.height = 32;
-    ov.max_depth = 3;
-    return ov;
-}
-
 double mean_b(const MltResult& r) {
     return std::accumulate(r.b.begin(), r.b.end(), 0.0) / r.b.size();
 }
@@ -41,7 +33,7 @@ MltOptions small_run(uint32_t seed) {
 
 TEST_CASE("b-hat centres on the image mean and spreads as its reported error says", "[pssmlt]") {
     SceneDesc box = test::cornell_box();
-    RenderedImage ref = test::render_desc(box, 1024, 21, small_box());
+    RenderedImage ref = test::render_desc(box, 1024, 21, test::small_box());
     double truth = 0;
     for (size_t p = 0; p < ref.mean.size() / 3; ++p)
         truth += luminance<double>(ref.mean[3 * p], ref.mean[3 * p + 1], ref.mean[3 * p + 2]);
@@ -51,7 +43,7 @@ TEST_CASE("b-hat centres on the image mean and spreads as its reported error say
     std::vector<double> b(seeds);
     double reported2 = 0;
     for (int s = 0; s < seeds; ++s) {
-        MltResult r = test::mlt_desc(box, nullptr, small_run(100 + s), small_box());
+        MltResult r = test::mlt_desc(box, nullptr, small_run(100 + s), test::small_box());
         b[s] = mean_b(r);
         reported2 += std::pow(r.b_relative_error() * b[s], 2) / seeds;
     }
@@ -74,9 +66,9 @@ TEST_CASE("b-hat centres on the image mean and spreads as its reported error say
 TEST_CASE("the large steps shrink b's reported error", "[pssmlt]") {
     SceneDesc box = test::cornell_box();
     MltOptions o = small_run(7);
-    MltResult all = test::mlt_desc(box, nullptr, o, small_box());
+    MltResult all = test::mlt_desc(box, nullptr, o, test::small_box());
     o.b_from_large_steps = false;
-    MltResult pool = test::mlt_desc(box, nullptr, o, small_box());
+    MltResult pool = test::mlt_desc(box, nullptr, o, test::small_box());
     INFO("reported relative error: all " << all.b_relative_error() << ", pool only "
                                          << pool.b_relative_error());
     CHECK(all.b_relative_error() < pool.b_relative_error());

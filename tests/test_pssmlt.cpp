@@ -10,28 +10,16 @@
 
 using namespace mltedit;
 
-namespace {
-
-SceneOverrides small_box() {
-    SceneOverrides ov;
-    ov.width = 32;
-    ov.height = 32;
-    ov.max_depth = 3;
-    return ov;
-}
-
-} // namespace
-
 TEST_CASE("PSSMLT and path tracing converge to the same image", "[pssmlt]") {
     SceneDesc box = test::cornell_box();
-    RenderedImage ref = test::render_desc(box, 1024, 11, small_box());
+    RenderedImage ref = test::render_desc(box, 1024, 11, test::small_box());
     MltOptions o;
     o.spp = 128;
     o.batches = 16;
     o.chains = 1024;
     o.bootstrap = 100000;
     o.seed = 5;
-    MltResult mlt = test::mlt_desc(box, nullptr, o, small_box());
+    MltResult mlt = test::mlt_desc(box, nullptr, o, test::small_box());
     REQUIRE(mlt.batches == 16);
     CHECK(mlt.stats.counts[MLT_STAT_NONFINITE] == 0);
     CHECK(mlt.stats.counts[MLT_STAT_CLAMPED] == 0);
@@ -60,14 +48,14 @@ TEST_CASE("the image-mean test rejects a PSSMLT image that is off by 25 percent"
     // bootstrap samples and the large steps per batch, tests/test_normalisation.cpp) is in the
     // batch-means variance, as it must be.
     SceneDesc box = test::cornell_box();
-    RenderedImage ref = test::render_desc(box, 1024, 12, small_box());
+    RenderedImage ref = test::render_desc(box, 1024, 12, test::small_box());
     MltOptions o;
     o.spp = 128;
     o.batches = 16;
     o.chains = 1024;
     o.bootstrap = 100000;
     o.seed = 6;
-    MltResult mlt = test::mlt_desc(box, nullptr, o, small_box());
+    MltResult mlt = test::mlt_desc(box, nullptr, o, test::small_box());
     for (auto& batch : mlt.film_a)
         for (float& v : batch)
             v *= 1.25f;
@@ -83,10 +71,10 @@ TEST_CASE("PSSMLT is bit-identical for the same seed and differs for another", "
     o.chains = 256;
     o.bootstrap = 4000;
     o.seed = 9;
-    MltResult a = test::mlt_desc(box, nullptr, o, small_box());
-    MltResult b = test::mlt_desc(box, nullptr, o, small_box());
+    MltResult a = test::mlt_desc(box, nullptr, o, test::small_box());
+    MltResult b = test::mlt_desc(box, nullptr, o, test::small_box());
     o.seed = 10;
-    MltResult c = test::mlt_desc(box, nullptr, o, small_box());
+    MltResult c = test::mlt_desc(box, nullptr, o, test::small_box());
     CHECK(a.film_a == b.film_a);
     CHECK(a.b == b.b);
     CHECK(a.film_a != c.film_a);
@@ -123,7 +111,7 @@ TEST_CASE("per-sample variance: the formula, and its place beside the batch vari
         o.chains = 512;
         o.seed = 3;
         o.per_sample = true;
-        MltResult r = test::mlt_desc(box, nullptr, o, small_box());
+        MltResult r = test::mlt_desc(box, nullptr, o, test::small_box());
         std::vector<float> mean, batch_var;
         batch_mean_and_variance(r.film_a, mean, batch_var);
         std::vector<float> ps = per_sample_variance(r);

@@ -34,4 +34,13 @@ MltResult mlt_host(const HostScene& host, const MltOptions& options);
 // The bundled Cornell box.
 SceneDesc cornell_box();
 
+// The chain tests' small render of it: 32x32, maxdepth 3.
+inline SceneOverrides small_box() {
+    SceneOverrides ov;
+    ov.width = 32;
+    ov.height = 32;
+    ov.max_depth = 3;
+    return ov;
+}
+
 } // namespace mltedit::test
