@@ -4,6 +4,7 @@
 // traversal uses, so any difference is the BVH's fault: a box that rejected a hit, a wrong order,
 // a lost primitive.
 #include "host/upload/bvh.h"
+#include "host/upload/bvh4.h"
 #include "host/upload/geometry.h"
 
 #include <catch2/catch.hpp>
@@ -151,21 +152,75 @@ void check_invariants(const std::vector<BvhNode>& nodes, size_t num_prims) {
     CHECK(std::count(prim_seen.begin(), prim_seen.end(), 1) == long(num_prims));    // each once
 }
 
-// Leaf boxes contain the primitives they hold (after reordering).
+// The 4-wide tree (bvh4.h): every primitive in exactly one leaf slot, every node reached once,
+// a child's slot boxes inside its parent's slot box, leaves of at most 4, depth within the
+// traversal stack's bound, unused slots flagged and zero-filled.
+void check_invariants4(const std::vector<Bvh4Node>& nodes, size_t num_prims) {
+    REQUIRE(!nodes.empty());
+    std::vector<int> prim_seen(num_prims, 0), node_seen(nodes.size(), 0);
+    struct Item {
+        uint32_t node;
+        int depth;
+        float lo[3], hi[3]; // the parent slot's box (the root: everything)
+    };
+    std::vector<Item> stack{{0, 0, {-MLT_INF, -MLT_INF, -MLT_INF}, {MLT_INF, MLT_INF, MLT_INF}}};
+    node_seen[0] = 1;
+    int max_depth = 0, bad_boxes = 0, bad_links = 0, bad_empty = 0;
+    while (!stack.empty()) {
+        Item item = stack.back();
+        stack.pop_back();
+        const Bvh4Node& n = nodes[item.node];
+        max_depth = std::max(max_depth, item.depth);
+        for (int i = 0; i < 4; ++i) {
+            if (n.count[i] == MLT_BVH4_EMPTY) {
+                bad_empty += n.child[i] != 0 || n.lo_x[i] != 0 || n.hi_z[i] != 0;
+                continue;
+            }
+            const float lo[3] = {n.lo_x[i], n.lo_y[i], n.lo_z[i]};
+            const float hi[3] = {n.hi_x[i], n.hi_y[i], n.hi_z[i]};
+            for (int k = 0; k < 3; ++k)
+                bad_boxes += !(lo[k] <= hi[k] && lo[k] >= item.lo[k] && hi[k] <= item.hi[k]);
+            if (n.count[i] > 0) {
+                REQUIRE(n.count[i] <= 4);
+                REQUIRE(size_t(n.child[i]) + n.count[i] <= num_prims);
+                for (uint32_t p = n.child[i]; p < n.child[i] + n.count[i]; ++p)
+                    ++prim_seen[p];
+                continue;
+            }
+            const uint32_t c = n.child[i];
+            REQUIRE(c > item.node); // depth-first layout: children after their parent
+            REQUIRE(size_t(c) < nodes.size());
+            bad_links += ++node_seen[c] != 1;
+            if (node_seen[c] != 1) continue;
+            stack.push_back({c, item.depth + 1, {lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}});
+        }
+    }
+    CHECK(bad_boxes == 0);
+    CHECK(bad_links == 0);
+    CHECK(bad_empty == 0);
+    CHECK(max_depth < MLT_BVH4_MAX_DEPTH);
+    CHECK(std::count(node_seen.begin(), node_seen.end(), 1) == long(nodes.size())); // all reached
+    CHECK(std::count(prim_seen.begin(), prim_seen.end(), 1) == long(num_prims));    // each once
+}
+
+// Leaf slot boxes contain the primitives they hold (after reordering).
 void check_leaf_bounds(const SceneGeometry& g) {
     int outside = 0;
-    for (const BvhNode& n : g.nodes) {
-        for (uint32_t i = n.left_first; n.count > 0 && i < n.left_first + n.count; ++i) {
-            const Primitive& p = g.prims[i];
-            for (int k = 0; k < 3; ++k) {
-                if (p.kind == MLT_PRIM_TRIANGLE) {
-                    for (uint32_t v : {p.v0, p.v1, p.v2})
-                        outside +=
-                            !(g.vertices[v].p[k] >= n.bmin[k] && g.vertices[v].p[k] <= n.bmax[k]);
-                } else {
-                    const Sphere& s = g.spheres[p.v0];
-                    outside += !(s.center[k] - s.radius >= n.bmin[k] &&
-                                 s.center[k] + s.radius <= n.bmax[k]);
+    for (const Bvh4Node& n : g.nodes) {
+        for (int slot = 0; slot < 4; ++slot) {
+            if (n.count[slot] == MLT_BVH4_EMPTY || n.count[slot] == 0) continue;
+            const float lo[3] = {n.lo_x[slot], n.lo_y[slot], n.lo_z[slot]};
+            const float hi[3] = {n.hi_x[slot], n.hi_y[slot], n.hi_z[slot]};
+            for (uint32_t i = n.child[slot]; i < n.child[slot] + n.count[slot]; ++i) {
+                const Primitive& p = g.prims[i];
+                for (int k = 0; k < 3; ++k) {
+                    if (p.kind == MLT_PRIM_TRIANGLE) {
+                        for (uint32_t v : {p.v0, p.v1, p.v2})
+                            outside += !(g.vertices[v].p[k] >= lo[k] && g.vertices[v].p[k] <= hi[k]);
+                    } else {
+                        const Sphere& s = g.spheres[p.v0];
+                        outside += !(s.center[k] - s.radius >= lo[k] && s.center[k] + s.radius <= hi[k]);
+                    }
                 }
             }
         }
@@ -236,7 +291,7 @@ SceneDesc random_spheres(int count, Rng& rng) {
 TEST_CASE("bvh: random triangle soup matches brute force", "[bvh]") {
     Rng rng(1);
     SceneGeometry g = build_geometry(triangle_soup(3000, rng));
-    check_invariants(g.nodes, g.prims.size());
+    check_invariants4(g.nodes, g.prims.size());
     check_leaf_bounds(g);
     std::vector<Ray> rays = random_rays(g, 10000, rng);
     // Rays aimed at vertices and edge midpoints, where boxes and triangles touch.
@@ -259,7 +314,7 @@ TEST_CASE("bvh: random triangle soup matches brute force", "[bvh]") {
 TEST_CASE("bvh: random spheres match brute force", "[bvh]") {
     Rng rng(2);
     SceneGeometry g = build_geometry(random_spheres(400, rng));
-    check_invariants(g.nodes, g.prims.size());
+    check_invariants4(g.nodes, g.prims.size());
     check_leaf_bounds(g);
     CHECK(count_mismatches(g, random_rays(g, 10000, rng)) == 0);
 }
@@ -269,7 +324,7 @@ TEST_CASE("bvh: triangles and spheres together match brute force", "[bvh]") {
     SceneDesc scene = triangle_soup(1000, rng);
     scene.spheres = random_spheres(100, rng).spheres;
     SceneGeometry g = build_geometry(scene);
-    check_invariants(g.nodes, g.prims.size());
+    check_invariants4(g.nodes, g.prims.size());
     CHECK(count_mismatches(g, random_rays(g, 10000, rng)) == 0);
 }
 
@@ -283,6 +338,7 @@ TEST_CASE("bvh: degenerate inputs still give a valid tree", "[bvh]") {
         }
         Bvh bvh = build_bvh(boxes);
         check_invariants(bvh.nodes, boxes.size());
+        check_invariants4(collapse_bvh4(bvh.nodes), boxes.size());
     }
     SECTION("points (zero-volume boxes) on a line") {
         std::vector<Aabb> boxes(100);
@@ -292,6 +348,7 @@ TEST_CASE("bvh: degenerate inputs still give a valid tree", "[bvh]") {
         }
         Bvh bvh = build_bvh(boxes);
         check_invariants(bvh.nodes, boxes.size());
+        check_invariants4(collapse_bvh4(bvh.nodes), boxes.size());
     }
     SECTION("exponentially spaced boxes stay within the depth bound") {
         // The SAH peels off one box per level here; the median fallback must cap the depth.
@@ -305,6 +362,7 @@ TEST_CASE("bvh: degenerate inputs still give a valid tree", "[bvh]") {
         Bvh bvh = build_bvh(boxes);
         CHECK(bvh.depth <= MLT_BVH_MAX_DEPTH);
         check_invariants(bvh.nodes, boxes.size());
+        check_invariants4(collapse_bvh4(bvh.nodes), boxes.size());
     }
     SECTION("one primitive: the root is a leaf") {
         std::vector<Aabb> boxes(1);
@@ -313,6 +371,11 @@ TEST_CASE("bvh: degenerate inputs still give a valid tree", "[bvh]") {
         Bvh bvh = build_bvh(boxes);
         REQUIRE(bvh.nodes.size() == 1);
         CHECK(bvh.nodes[0].count == 1);
+        std::vector<Bvh4Node> wide = collapse_bvh4(bvh.nodes); // the leaf is the root's one slot
+        REQUIRE(wide.size() == 1);
+        CHECK(wide[0].count[0] == 1);
+        CHECK(wide[0].count[1] == MLT_BVH4_EMPTY);
+        check_invariants4(wide, 1);
     }
     SECTION("non-finite bounds are refused") {
         std::vector<Aabb> boxes(2);
@@ -321,6 +384,40 @@ TEST_CASE("bvh: degenerate inputs still give a valid tree", "[bvh]") {
         boxes[1].extend(p);
         boxes[1].lo[0] = q[0];
         CHECK_THROWS_AS(build_bvh(boxes), std::invalid_argument);
+    }
+}
+
+TEST_CASE("bvh: small and deep trees match brute force", "[bvh]") {
+    Rng rng(6);
+    SECTION("one to five triangles: the root is a leaf, or has leaves for slots") {
+        for (int n = 1; n <= 5; ++n) {
+            SceneGeometry g = build_geometry(triangle_soup(n, rng));
+            check_invariants4(g.nodes, g.prims.size());
+            CHECK(count_mismatches(g, random_rays(g, 2000, rng)) == 0);
+        }
+    }
+    SECTION("exponentially spaced triangles: the deepest tree the builder makes") {
+        // The SAH peels one triangle per level; the traversal stack must still suffice.
+        SceneDesc scene;
+        TriangleMeshDesc mesh;
+        mesh.material = 0;
+        for (int i = 0; i < 300; ++i) {
+            float x = std::pow(1.15f, float(i)) * 1e-6f;
+            add_triangle(mesh, make_float3(x, 0, 0), make_float3(x * 1.01f, 1, 0),
+                         make_float3(x, 0, 1));
+        }
+        scene.meshes.push_back(mesh);
+        SceneGeometry g = build_geometry(scene);
+        check_invariants4(g.nodes, g.prims.size());
+        std::vector<Ray> rays = random_rays(g, 4000, rng);
+        for (int i = 0; i < 2000; ++i) { // along the row, through every triangle
+            Ray ray;
+            ray.o = make_float3(-1.0f, rng.uniform(0.0f, 0.5f), rng.uniform(0.0f, 0.5f));
+            ray.d = make_float3(1.0f, rng.uniform(-1e-3f, 1e-3f), rng.uniform(-1e-3f, 1e-3f));
+            ray.tmax = MLT_INF;
+            rays.push_back(ray);
+        }
+        CHECK(count_mismatches(g, rays) == 0);
     }
 }
 
@@ -340,7 +437,7 @@ TEST_CASE("bvh: the build is deterministic", "[bvh]") {
     SceneGeometry ga = build_geometry(triangle_soup(2000, a));
     SceneGeometry gb = build_geometry(triangle_soup(2000, b));
     REQUIRE(ga.nodes.size() == gb.nodes.size());
-    CHECK(std::memcmp(ga.nodes.data(), gb.nodes.data(), ga.nodes.size() * sizeof(BvhNode)) == 0);
+    CHECK(std::memcmp(ga.nodes.data(), gb.nodes.data(), ga.nodes.size() * sizeof(Bvh4Node)) == 0);
     CHECK(std::memcmp(ga.prims.data(), gb.prims.data(), ga.prims.size() * sizeof(Primitive)) == 0);
 }
 
@@ -401,7 +498,7 @@ TEST_CASE("bvh: shared scenes match brute force", "[bvh][scenes]") {
         options.lenient = c.lenient;
         SceneGeometry g = build_geometry(load_scene(c.path, options));
         REQUIRE(!g.prims.empty());
-        check_invariants(g.nodes, g.prims.size());
+        check_invariants4(g.nodes, g.prims.size());
         check_leaf_bounds(g);
         // Brute force costs rays x primitives: keep it near 1e8 primitive tests (the coffee
         // scene, ~240k triangles, gets some 400 rays; the small scenes 10^4).

@@ -1,9 +1,10 @@
 // bvh.h: binned-SAH bounding volume hierarchy over primitive bounding boxes.
 //
-// The tree is flattened into the BvhNode array of kernels/shared/core/types.h: node 0 is the root,
+// The tree is flattened into the BvhNode array below: node 0 is the root,
 // an interior node's children are adjacent (left_first, left_first + 1), and a leaf covers
 // [left_first, left_first + count) of the primitive array reordered into leaf order. An empty
-// input gives a single node with an inverted box, which the traversal recognises and skips.
+// input gives a single node with an inverted box (and count 0), which the collapse to 4-wide
+// nodes (bvh4.h) turns into a root without children.
 //
 // The build is sequential and deterministic (same boxes, same tree). Depth stays at most
 // MLT_BVH_MAX_DEPTH, the traversal stack's bound: where the SAH would go deeper the builder falls
@@ -17,6 +18,16 @@
 #include <vector>
 
 namespace mltedit {
+
+// A binary BVH node, 32 bytes: the builder's output, which host/upload/bvh4.h collapses into the
+// 4-wide tree the kernels walk. Interior nodes (count == 0) have children left_first and
+// left_first + 1; leaves hold primitives [left_first, left_first + count) of the reordered array.
+struct BvhNode {
+    float bmin[3];
+    uint left_first;
+    float bmax[3];
+    uint count;
+};
 
 struct Aabb {
     float lo[3] = {MLT_INF, MLT_INF, MLT_INF};

@@ -2,6 +2,7 @@
 #include "host/upload/geometry.h"
 
 #include "host/upload/bvh.h"
+#include "host/upload/bvh4.h"
 
 #include <cmath>
 
@@ -101,7 +102,7 @@ SceneGeometry build_geometry(const SceneDesc& scene) {
         add_sphere(sphere, geo, bounds);
 
     Bvh bvh = build_bvh(bounds);
-    geo.nodes = std::move(bvh.nodes);
+    geo.nodes = collapse_bvh4(bvh.nodes);
     std::vector<Primitive> prims(geo.prims.size());
     std::vector<int> area_light(geo.prims.size());
     for (size_t i = 0; i < bvh.order.size(); ++i) {
@@ -111,7 +112,7 @@ SceneGeometry build_geometry(const SceneDesc& scene) {
     geo.prims = std::move(prims);
     geo.prim_area_light = std::move(area_light);
     if (!geo.prims.empty()) {
-        const BvhNode& root = geo.nodes[0];
+        const BvhNode& root = bvh.nodes[0];
         geo.bounds_min = make_float3(root.bmin[0], root.bmin[1], root.bmin[2]);
         geo.bounds_max = make_float3(root.bmax[0], root.bmax[1], root.bmax[2]);
     }

@@ -22,6 +22,7 @@
 // ----------------------------------------------------------------------------- C++17 host
 #include <cassert>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -132,6 +133,40 @@ inline float3 sqrt(float3 a) {
 }
 inline float3 exp(float3 a) {
     return {std::exp(a.x), std::exp(a.y), std::exp(a.z)};
+}
+// float4: just what the 4-wide BVH's slab test uses (bvh_traverse.h), lane by lane in the same
+// order of operations as OpenCL's, so host tests see the kernels' rounding.
+struct float4 {
+    float x, y, z, w;
+};
+inline float4 operator-(float4 a, float s) {
+    return {a.x - s, a.y - s, a.z - s, a.w - s};
+}
+inline float4 operator*(float4 a, float s) {
+    return {a.x * s, a.y * s, a.z * s, a.w * s};
+}
+inline float4 fmin(float4 a, float4 b) {
+    return {std::fmin(a.x, b.x), std::fmin(a.y, b.y), std::fmin(a.z, b.z), std::fmin(a.w, b.w)};
+}
+inline float4 fmax(float4 a, float4 b) {
+    return {std::fmax(a.x, b.x), std::fmax(a.y, b.y), std::fmax(a.z, b.z), std::fmax(a.w, b.w)};
+}
+inline float4 fmin(float4 a, float s) {
+    return fmin(a, float4{s, s, s, s});
+}
+inline float4 fmax(float4 a, float s) {
+    return fmax(a, float4{s, s, s, s});
+}
+inline float4 vload4(size_t offset, const float* p) {
+    p += 4 * offset;
+    return {p[0], p[1], p[2], p[3]};
+}
+inline void vstore4(float4 v, size_t offset, float* p) {
+    p += 4 * offset;
+    p[0] = v.x;
+    p[1] = v.y;
+    p[2] = v.z;
+    p[3] = v.w;
 }
 inline int as_int(float f) {
     int i;

@@ -17,14 +17,22 @@
 #define MLT_PRIM_FLIP_NORMAL 2u // ReverseOrientation xor a handedness-swapping transform
 #define MLT_PRIM_HAS_UV 4u      // triangle: vertices carry uv; else pbrt-v4's (0,0), (1,0), (1,1)
 
-// A BVH node, 32 bytes. Interior nodes (count == 0) have children left_first and left_first + 1;
-// leaves hold primitives [left_first, left_first + count) of the reordered primitive array.
+// A 4-wide BVH node, 128 bytes (host/upload/bvh4.h builds it, bvh_traverse.h walks it). The
+// four children's boxes are stored by axis and bound (lo_x[0..3], hi_x[0..3], ...), so one slab
+// test in float4 arithmetic prices all four (issue 12: PoCL does not vectorise across work-items,
+// so the SIMD lanes have to come from within one ray's work). Slot i is
+//   interior:  count[i] == 0, child[i] the index of its node;
+//   leaf:      count[i] > 0, primitives [child[i], child[i] + count[i]) of the reordered array;
+//   unused:    count[i] == MLT_BVH4_EMPTY (its box is never tested: NaN or inverted boxes pass a
+//              slab test in some lanes, so emptiness is a flag, not a box).
+#define MLT_BVH4_EMPTY 0xFFFFFFFFu
 typedef struct {
-    float bmin[3];
-    uint left_first;
-    float bmax[3];
-    uint count;
-} BvhNode;
+    float lo_x[4], hi_x[4];
+    float lo_y[4], hi_y[4];
+    float lo_z[4], hi_z[4];
+    uint child[4];
+    uint count[4];
+} Bvh4Node;
 
 // A mesh vertex in world space (meshes are flattened at load time).
 typedef struct {
@@ -313,7 +321,7 @@ typedef struct {
 // struct_sizes kernel (kernels/introspect.cl) report them in this order, so test_kernels_build
 // compares the host's layout with the device's; host/cl/kernel_args.h spells their OpenCL names.
 #define MLT_SHARED_STRUCTS(X)                                                                      \
-    X(BvhNode, 32)                                                                                 \
+    X(Bvh4Node, 128)                                                                               \
     X(Vertex, 32)                                                                                  \
     X(Primitive, 32)                                                                               \
     X(Sphere, 16)                                                                                  \

@@ -1,8 +1,16 @@
-// bvh_traverse.h: closest-hit and any-hit queries over the flattened BVH of types.h.
+// bvh_traverse.h: closest-hit and any-hit queries over the 4-wide BVH of types.h (Bvh4Node).
 //
 // One traversal serves both queries (the any_hit flag is a constant at each call site, so the
-// compiler folds it away). Near child first, with the entry distance of the deferred child kept on
-// a fixed-size private stack so it is skipped once a closer hit is known. No recursion.
+// compiler folds it away). At an interior node one float4 slab test gives the entry and exit
+// distances of all four children; the children hit are sorted by entry distance, the nearest is
+// visited next and the others are pushed, farthest first, on a fixed-size private stack with
+// their entry distance, so a deferred child is skipped once a closer hit is known. No recursion.
+//
+// Why 4-wide: on PoCL each work-item runs its own divergent loop, which PoCL does not vectorise
+// across work-items (bench/README.md, "where the time goes"), so the box tests were scalar and
+// the traversal was half of path tracing's time; four boxes per SSE/AVX instruction and half the
+// tree depth is the SIMD that one ray's work can use. On a GPU the float4 is four scalar lanes of
+// one thread, no worse than the binary tree's two box tests per level.
 //
 // Infinite ray.tmax is allowed; the kernels must then not be built with -cl-finite-math-only.
 #ifndef MLTEDIT_BVH_TRAVERSE_H
@@ -11,69 +19,88 @@
 #include "kernels/shared/geometry/intersect.h"
 #include "kernels/shared/geometry/surface.h" // so one include gives the whole geometry API
 
-// Deferred children pushed at most once per level: the builder keeps depth below this.
-#define MLT_BVH_STACK_SIZE 64
-#define MLT_BVH_MAX_DEPTH (MLT_BVH_STACK_SIZE - 1)
+// The binary builder's depth bound (host/upload/bvh.h); the 4-wide tree takes two binary levels
+// per level, so it is at most (MLT_BVH_MAX_DEPTH + 1) / 2 interior levels deep, and each level
+// defers at most 3 children: the stack never holds more than MLT_BVH4_STACK_SIZE entries.
+#define MLT_BVH_MAX_DEPTH 63
+#define MLT_BVH4_MAX_DEPTH ((MLT_BVH_MAX_DEPTH + 1) / 2)
+#define MLT_BVH4_STACK_SIZE (3 * MLT_BVH4_MAX_DEPTH)
 
 // Widening of the slab interval that covers the rounding of the six slab distances (pbrt-v4's
 // 1 + 2 gamma(3)), so a box never rejects a hit its primitives would report.
 #define MLT_BOX_SLACK 1.0000004f
 
-// Entry distance of the ray into the node's box, or -1 when it misses [0, tmax].
-MLT_FN float bvh_box_entry(const MLT_GLOBAL BvhNode* node, const PreparedRay* r, float tmax) {
-    float3 bmin = make_float3(node->bmin[0], node->bmin[1], node->bmin[2]);
-    float3 bmax = make_float3(node->bmax[0], node->bmax[1], node->bmax[2]);
-    float3 t0 = (bmin - r->o) * r->inv_d;
-    float3 t1 = (bmax - r->o) * r->inv_d;
-    float3 tn = fmin(t0, t1);
-    float3 tf = fmax(t0, t1);
-    float t_near = fmax(fmax(tn.x, tn.y), fmax(tn.z, 0.0f));
-    float t_far = fmin(fmin(tf.x, tf.y), fmin(tf.z, tmax)) * MLT_BOX_SLACK;
-    return t_near <= t_far ? t_near : -1.0f;
+// Entry and exit distances of the ray into the four children's boxes, clipped to [0, tmax]; a
+// child is hit iff t_near[i] <= t_far[i]. Lane by lane the arithmetic of a scalar slab test.
+MLT_FN void bvh4_box_entries(const MLT_GLOBAL Bvh4Node* n, const PreparedRay* r, float tmax,
+                             float* t_near, float* t_far) {
+    float4 tx0 = (vload4(0, n->lo_x) - r->o.x) * r->inv_d.x;
+    float4 tx1 = (vload4(0, n->hi_x) - r->o.x) * r->inv_d.x;
+    float4 ty0 = (vload4(0, n->lo_y) - r->o.y) * r->inv_d.y;
+    float4 ty1 = (vload4(0, n->hi_y) - r->o.y) * r->inv_d.y;
+    float4 tz0 = (vload4(0, n->lo_z) - r->o.z) * r->inv_d.z;
+    float4 tz1 = (vload4(0, n->hi_z) - r->o.z) * r->inv_d.z;
+    float4 tn = fmax(fmax(fmin(tx0, tx1), fmin(ty0, ty1)), fmax(fmin(tz0, tz1), 0.0f));
+    float4 tf = fmin(fmin(fmax(tx0, tx1), fmax(ty0, ty1)), fmin(fmax(tz0, tz1), tmax)) *
+                MLT_BOX_SLACK;
+    vstore4(tn, 0, t_near);
+    vstore4(tf, 0, t_far);
 }
 
 // Closest hit (any_hit == 0) or the first hit found (any_hit != 0) with 0 < t < ray.tmax.
-MLT_FN int bvh_traverse(const MLT_GLOBAL BvhNode* nodes, const MLT_GLOBAL Primitive* prims,
+MLT_FN int bvh_traverse(const MLT_GLOBAL Bvh4Node* nodes, const MLT_GLOBAL Primitive* prims,
                         const MLT_GLOBAL Vertex* verts, const MLT_GLOBAL Sphere* spheres, Ray ray,
                         int any_hit, Hit* hit) {
-    // An empty scene has a single node with an inverted box (see host/upload/bvh.h).
-    if (!(nodes[0].bmin[0] <= nodes[0].bmax[0])) return 0;
     PreparedRay r = prepare_ray(ray);
-    uint stack_node[MLT_BVH_STACK_SIZE];
-    float stack_t[MLT_BVH_STACK_SIZE];
+    uint stack_child[MLT_BVH4_STACK_SIZE];
+    uint stack_count[MLT_BVH4_STACK_SIZE];
+    float stack_t[MLT_BVH4_STACK_SIZE];
     int sp = 0;
-    uint node = 0;
+    uint child = 0u, count = 0u; // the current item: the root node (an empty scene has no slots)
     float tmax = ray.tmax;
     int found = 0;
     for (;;) {
-        const MLT_GLOBAL BvhNode* n = nodes + node;
-        uint first = n->left_first;
-        uint count = n->count;
-        if (count > 0) {
-            for (uint i = first; i < first + count; ++i) {
+        if (count == 0u) {
+            const MLT_GLOBAL Bvh4Node* n = nodes + child;
+            float t_near[4], t_far[4];
+            bvh4_box_entries(n, &r, tmax, t_near, t_far);
+            // The children hit, by entry distance (insertion sort; ties keep slot order).
+            uint hit_child[4], hit_count[4];
+            float hit_t[4];
+            int nh = 0;
+            for (int i = 0; i < 4; ++i) {
+                uint c = n->count[i];
+                if (c == MLT_BVH4_EMPTY || !(t_near[i] <= t_far[i])) continue;
+                int j = nh++;
+                while (j > 0 && hit_t[j - 1] > t_near[i]) {
+                    hit_t[j] = hit_t[j - 1];
+                    hit_child[j] = hit_child[j - 1];
+                    hit_count[j] = hit_count[j - 1];
+                    --j;
+                }
+                hit_t[j] = t_near[i];
+                hit_child[j] = n->child[i];
+                hit_count[j] = c;
+            }
+            if (nh > 0) {
+                for (int j = nh - 1; j >= 1; --j) {
+                    MLT_ASSERT(sp < MLT_BVH4_STACK_SIZE);
+                    stack_child[sp] = hit_child[j];
+                    stack_count[sp] = hit_count[j];
+                    stack_t[sp] = hit_t[j];
+                    ++sp;
+                }
+                child = hit_child[0];
+                count = hit_count[0];
+                continue;
+            }
+        } else {
+            for (uint i = child; i < child + count; ++i) {
                 if (intersect_primitive(prims, verts, spheres, &r, i, tmax, hit)) {
                     if (any_hit) return 1;
                     tmax = hit->t;
                     found = 1;
                 }
-            }
-        } else {
-            float t_left = bvh_box_entry(nodes + first, &r, tmax);
-            float t_right = bvh_box_entry(nodes + first + 1, &r, tmax);
-            int hit_left = t_left >= 0.0f;
-            int hit_right = t_right >= 0.0f;
-            if (hit_left && hit_right) {
-                int right_first = t_right < t_left;
-                MLT_ASSERT(sp < MLT_BVH_STACK_SIZE);
-                stack_node[sp] = right_first ? first : first + 1;
-                stack_t[sp] = right_first ? t_left : t_right;
-                ++sp;
-                node = right_first ? first + 1 : first;
-                continue;
-            }
-            if (hit_left || hit_right) {
-                node = hit_left ? first : first + 1;
-                continue;
             }
         }
         // Pop the nearest deferred child that can still hold a closer hit.
@@ -81,7 +108,8 @@ MLT_FN int bvh_traverse(const MLT_GLOBAL BvhNode* nodes, const MLT_GLOBAL Primit
         while (sp > 0) {
             --sp;
             if (stack_t[sp] <= tmax * MLT_BOX_SLACK) {
-                node = stack_node[sp];
+                child = stack_child[sp];
+                count = stack_count[sp];
                 popped = 1;
                 break;
             }
@@ -90,13 +118,13 @@ MLT_FN int bvh_traverse(const MLT_GLOBAL BvhNode* nodes, const MLT_GLOBAL Primit
     }
 }
 
-MLT_FN int scene_intersect(const MLT_GLOBAL BvhNode* nodes, const MLT_GLOBAL Primitive* prims,
+MLT_FN int scene_intersect(const MLT_GLOBAL Bvh4Node* nodes, const MLT_GLOBAL Primitive* prims,
                            const MLT_GLOBAL Vertex* verts, const MLT_GLOBAL Sphere* spheres,
                            Ray ray, Hit* hit) {
     return bvh_traverse(nodes, prims, verts, spheres, ray, 0, hit);
 }
 
-MLT_FN int scene_occluded(const MLT_GLOBAL BvhNode* nodes, const MLT_GLOBAL Primitive* prims,
+MLT_FN int scene_occluded(const MLT_GLOBAL Bvh4Node* nodes, const MLT_GLOBAL Primitive* prims,
                           const MLT_GLOBAL Vertex* verts, const MLT_GLOBAL Sphere* spheres,
                           Ray ray) {
     Hit hit;
