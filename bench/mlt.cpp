@@ -142,6 +142,11 @@ int main(int argc, char** argv) {
     app.add_option("--seed", mo.seed, "random seed");
     app.add_option("--repeat", repeat, "timed repetitions per run (the best is reported)");
     app.add_flag("--no-warmup", no_warmup, "time the first launch too");
+    std::string rr = "off";
+    app.add_option("--rr", rr,
+                   "Russian roulette in the chains and the PT reference alike (default off, the "
+                   "chains' default)")
+        ->check(CLI::IsMember({"on", "off"}));
     CLI11_PARSE(app, argc, argv);
     try {
         SceneOverrides ov;
@@ -149,6 +154,7 @@ int main(int argc, char** argv) {
             throw std::runtime_error("--resolution: expected WxH");
         ov.max_depth = max_depth;
         if (!(mo.spp > 0)) throw std::runtime_error("--spp must be positive");
+        mo.russian_roulette = rr == "on";
         const std::vector<int> sweep_counts =
             sweep.empty() ? std::vector<int>{} : parse_counts(sweep);
         const bool warmup = !no_warmup;
@@ -159,15 +165,18 @@ int main(int argc, char** argv) {
         HostScene host_s = prepare_scene(source, nullptr, ov);
         DeviceScene single = upload_scene(device, host_s);
         const SceneInfo& info = host_s.info;
-        const uint32_t dims = MLT_NUM_DIMS(info.max_depth);
+        const uint32_t dims =
+            MLT_NUM_DIMS(info.max_depth) + (mo.russian_roulette ? info.max_depth : 0u);
         const double pixels = (double)info.width * info.height;
-        const std::string ctx = context_fields(device, info, scene_path, edit_path);
+        const std::string ctx =
+            context_fields(device, info, scene_path, edit_path) + " rr=" + rr; // dims without
 
         // (a) Path tracing at the same spp: the reference paths/s.
         PathTraceOptions pt;
         pt.spp = std::max(1, (int)std::lround(mo.spp));
         pt.seed = mo.seed;
         pt.quiet = true;
+        pt.russian_roulette = mo.russian_roulette; // like for like with the chains
         if (warmup) {
             PathTraceOptions w = pt;
             w.spp = 1;

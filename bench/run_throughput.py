@@ -21,6 +21,7 @@ scene loads): SPP=32 takes about 5 minutes on 2 PoCL CPU cores at ~0.2 M paths/s
 
 import collections
 import os
+import tempfile
 import platform
 import re
 import shlex
@@ -30,6 +31,7 @@ import time
 sys.dont_write_bytecode = True  # no __pycache__ beside the scripts
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import benchlib as bl  # noqa: E402
+import gen_mesh  # noqa: E402
 
 MAXDEPTH = 5
 CORNELL = bl.CORNELL
@@ -119,8 +121,22 @@ def measure(args, bins, device):
     b = Benchmarks(device)
     cornell = ["--resolution", "256x256", "--spp", args.spp, "--maxdepth", MAXDEPTH]
     veach_opts = ["--resolution", args.veach_res, "--spp", args.spp, "--maxdepth", MAXDEPTH]
-    b.run("cornell", [bins["pathtrace"], CORNELL] + cornell + ["--repeat", 3])
-    b.run("veach-mis", [bins["pathtrace"], veach(args)] + veach_opts + ["--repeat", 3])
+    # Path tracing without Russian roulette (as the issue's peers were timed), then with it (the
+    # product's default); the large meshes without, at maxdepth 5 like the rest.
+    for rr in ("off", "on"):
+        b.run("cornell", [bins["pathtrace"], CORNELL] + cornell + ["--repeat", 3, "--rr", rr])
+        b.run("veach-mis", [bins["pathtrace"], veach(args)] + veach_opts +
+              ["--repeat", 3, "--rr", rr])
+    coffee = os.path.join(args.scenes, "coffee", "scene-v4.pbrt")
+    if os.path.isfile(coffee):
+        b.run("coffee", [bins["pathtrace"], coffee, "--lenient", "--resolution", "200x250",
+                         "--spp", args.spp, "--maxdepth", MAXDEPTH, "--repeat", 3, "--rr", "off"])
+    with tempfile.TemporaryDirectory(prefix="mltedit-terrain-") as tmp:
+        gen_mesh.write_ply(os.path.join(tmp, "terrain.ply"), 707)
+        with open(os.path.join(tmp, "scene.pbrt"), "w") as f:
+            f.write(gen_mesh.SCENE.format(tris=2 * 707 * 707))
+        b.run("terrain (generated)", [bins["pathtrace"], os.path.join(tmp, "scene.pbrt")] +
+              cornell + ["--repeat", 3, "--rr", "off"])
     for edit in CORNELL_EDITS:
         name = os.path.splitext(os.path.basename(edit))[0]
         b.run(f"cornell/{name}", [bins["mlt"], CORNELL, "--edit", edit] + cornell)
@@ -189,16 +205,18 @@ def host():
 
 def path_tracing(lines):
     out = ["## Path tracing (bench_pathtrace, best of 3)", "",
-           *bl.table_head("case", "resolution", "spp", "paths/s", "paths/s/core", "rays/s",
-                          "rays/s/core", "rays/path", "peak RSS MiB", "compile cold / cached s")]
+           *bl.table_head("case", "triangles", "roulette", "resolution", "spp", "paths/s",
+                          "paths/s/core", "rays/s", "rays/s/core", "rays/path", "peak RSS MiB",
+                          "compile cold / cached s")]
     for c, f in rows(lines, lambda c, line, f: line.startswith("scene=")):
         cu = f["compute_units"]
-        out.append(bl.table_row(c, f["resolution"], f["spp"], mega(f["paths_per_s"]),
+        out.append(bl.table_row(c, f["triangles+spheres"], f.get("rr", "off"), f["resolution"],
+                                f["spp"], mega(f["paths_per_s"]),
                                 mega(f["paths_per_s"], cu), mega(f["rays_per_s"]),
                                 mega(f["rays_per_s"], cu), f["rays_per_path"], f["peak_rss_mib"],
                                 f"{f['compile_cold_s']} / {f['compile_cached_s']}"))
-    return out + ["| *pbrt-v3, Cornell box (issue)* | | | | *0.22 M* | | *1.4 M* | | | |",
-                  "| *Embree, incoherent rays (issue)* | | | | | | *6 M* | | | |", ""]
+    return out + ["| *pbrt-v3, Cornell box (issue)* | | | | | | *0.22 M* | | *1.4 M* | | | |",
+                  "| *Embree, incoherent rays (issue)* | | | | | | | | *6 M* | | | |", ""]
 
 
 def markov_chains(lines):

@@ -12,13 +12,20 @@ MLT_FN uint mlt_random_scene(float u) {
     return u < 0.5f ? 0u : 1u;
 }
 
+// The chains use Russian roulette iff their states carry its dimensions (MltParams.dims): then
+// the first of them, else 0 (path_sampler.h).
+MLT_FN uint mlt_rr_base(const MltParams* p, const SceneInfo* info) {
+    const uint base = MLT_NUM_DIMS(info->max_depth);
+    return p->dims > base ? base : 0u;
+}
+
 // The path of the state whose raster position is (u0, u1) and whose other samples come from
 // `src`, traced with scene r.
-MLT_FN PathResult mlt_evaluate(const SceneView* sc, const SampleSource* src, float u0, float u1,
-                               uint r, uint* pixel) {
+MLT_FN PathResult mlt_evaluate(const SceneView* sc, const MltParams* p, const SampleSource* src,
+                               float u0, float u1, uint r, uint* pixel) {
     *pixel = mlt_pixel(&sc->info, u0, u1);
     float2 raster = (float2)(u0 * (float)sc->info.width, u1 * (float)sc->info.height);
-    return trace_path(sc, src, r, raster);
+    return trace_path(sc, src, r, raster, mlt_rr_base(p, &sc->info));
 }
 
 MLT_FN float mlt_importance(const MltParams* p, __global const float* importance, uint pixel) {
@@ -82,7 +89,7 @@ __kernel void mlt_bootstrap(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const f
     uint r = info.num_scenes == 2u ? mlt_random_scene(hash_uniform(src.key, p.dims)) : 0u;
     uint pixel, nonfinite = 0u;
     float2 raster = mlt_stratified_raster(src.key, i, p.strata_w, p.strata_h);
-    PathResult pr = mlt_evaluate(&sc, &src, raster.x, raster.y, r, &pixel);
+    PathResult pr = mlt_evaluate(&sc, &p, &src, raster.x, raster.y, r, &pixel);
     target_out[id] = mlt_checked_target(&p, &pr, mlt_importance(&p, importance, pixel), &nonfinite);
 }
 
@@ -105,7 +112,7 @@ __kernel void mlt_init(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
     src.stored = u;
     src.key = 0;
     uint pixel, nonfinite = 0u;
-    PathResult pr = mlt_evaluate(&sc, &src, u[0], u[1], r, &pixel);
+    PathResult pr = mlt_evaluate(&sc, &p, &src, u[0], u[1], r, &pixel);
     ChainState st;
     st.target = mlt_checked_target(&p, &pr, mlt_importance(&p, importance, pixel), &nonfinite);
     st.c_s[0] = pr.c[0].x, st.c_s[1] = pr.c[0].y, st.c_s[2] = pr.c[0].z;
@@ -169,7 +176,7 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
         src.stored = up;
         src.key = 0;
         uint pixel;
-        PathResult pr = mlt_evaluate(&sc, &src, up[0], up[1], r, &pixel);
+        PathResult pr = mlt_evaluate(&sc, &p, &src, up[0], up[1], r, &pixel);
         float imp = mlt_importance(&p, importance, pixel);
         float I = mlt_checked_target(&p, &pr, imp, &count[MLT_STAT_NONFINITE]);
         count[MLT_STAT_RAYS] += pr.rays;

@@ -42,6 +42,37 @@ TEST_CASE("PSSMLT and path tracing converge to the same image", "[pssmlt]") {
     CHECK(small > large);
 }
 
+TEST_CASE("PSSMLT with Russian roulette converges to path tracing without", "[pssmlt][rr]") {
+    // Roulette in the chains reads its own block of dimensions (path_sampler.h); the chain must
+    // still converge to the same image as path tracing (here without roulette: independent).
+    SceneDesc box = test::cornell_box();
+    SceneOverrides ov = test::small_box();
+    ov.max_depth = 6; // deep enough for roulette to end paths
+    RenderedImage ref = test::render_desc(box, 1024, 12, ov, false);
+    MltOptions o;
+    o.spp = 128;
+    o.batches = 16;
+    o.chains = 1024;
+    o.bootstrap = 100000;
+    o.seed = 6;
+    o.russian_roulette = true;
+    MltResult mlt = test::mlt_desc(box, nullptr, o, ov);
+    CHECK(mlt.stats.counts[MLT_STAT_NONFINITE] == 0);
+    CHECK(mlt.stats.counts[MLT_STAT_CLAMPED] == 0);
+    test::BlockTestResult blocks =
+        test::block_t_test(mlt.film_a, ref.mean, ref.variance, 32, 32, 8, 0.01);
+    INFO(blocks.first_failure);
+    CHECK(blocks.failures == 0);
+    test::BlockTestResult mean = test::image_mean_t_test(mlt.film_a, ref.mean, ref.variance, 0.01);
+    INFO(mean.first_failure);
+    CHECK(mean.failures == 0);
+    // Roulette did end paths: fewer rays per mutation than path tracing without it.
+    const double rays_chain = (double)mlt.stats.counts[MLT_STAT_RAYS] / (128.0 * 32 * 32);
+    const double rays_pt = (double)ref.rays / ref.paths;
+    INFO("rays per path: chain " << rays_chain << ", PT without roulette " << rays_pt);
+    CHECK(rays_chain < rays_pt);
+}
+
 TEST_CASE("the image-mean test rejects a PSSMLT image that is off by 25 percent", "[pssmlt]") {
     // The same comparison must be able to fail: scale the estimate and expect a rejection. Its
     // power is limited by the batches' normalisations b_k; their spread (from 6 250 stratified

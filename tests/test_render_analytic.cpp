@@ -184,6 +184,49 @@ Shape "sphere" "float radius" [ 1 ]
     CHECK(failures == 0);
 }
 
+TEST_CASE("Russian roulette: a reflecting, emitting enclosure at maxdepth 30, with and without",
+          "[render][furnace][rr]") {
+    // Inside a closed sphere that emits L_e = 1 and reflects a = 0.5 diffusely, the radiance after
+    // at most N scattering events is sum_{k=0}^{N} a^k = 2 - a^N everywhere: a deep path whose
+    // throughput halves at every bounce, which is where roulette pays. Both renders must match
+    // the closed form; roulette must cast far fewer rays for it.
+    std::string scene = std::string(kFurnaceCamera) + R"(
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [ 1 1 1 ]
+  Material "diffuse" "rgb reflectance" [ 0.5 0.5 0.5 ]
+  ReverseOrientation
+  Shape "sphere" "float radius" [ 20 ]
+AttributeEnd
+)";
+    SceneOverrides ov;
+    ov.max_depth = 30;
+    const double expected = 2.0 - std::pow(0.5, 30);
+    RenderedImage with = test::render_text(scene, 64, 4, ov, true);
+    RenderedImage without = test::render_text(scene, 64, 4, ov, false);
+    // The image mean, not each pixel: with roulette a pixel's 64 samples are a skewed sum (a
+    // few long paths), whose estimated variance is too small exactly when the long paths are
+    // missing, so per-pixel z-tests would reject a correct renderer. The image mean of 36 864
+    // independent samples is close to normal. Without roulette every sample is 2 - a^N up to float
+    // rounding (about 1e-5 over 31 terms), which the tolerance allows.
+    for (const RenderedImage* img : {&with, &without}) {
+        INFO((img == &with ? "with roulette" : "without roulette"));
+        REQUIRE(img->nonfinite_samples == 0);
+        // Red only: the scene is grey, so the three channels are one variable, not three.
+        double sum = 0, var = 0;
+        for (size_t i = 0; i < img->mean.size(); i += 3)
+            sum += img->mean[i], var += img->variance[i];
+        const double n = (double)img->mean.size() / 3, err = sum / n - expected;
+        const double sd = std::sqrt(var) / n;
+        INFO("image mean " << sum / n << ", expected " << expected << ", sd " << sd);
+        CHECK(std::fabs(err) < 3.3 * sd + 2e-5 * expected); // 3.3 sd: alpha 0.001
+    }
+    const double rays_with = (double)with.rays / with.paths;
+    const double rays_without = (double)without.rays / without.paths;
+    INFO("rays per path: " << rays_with << " with roulette, " << rays_without << " without");
+    CHECK(rays_without > 55); // 31 closest-hit rays and 30 shadow rays per path
+    CHECK(rays_with < 0.25 * rays_without);
+}
+
 TEST_CASE("a diffuse plane under a point light matches the closed form", "[render][analytic]") {
     // Plane y = 0 with albedo rho, point light of intensity I at height h: the radiance leaving
     // p towards the camera is L(p) = rho / pi * I * cos(theta) / d^2 = rho I h / (pi d^3).

@@ -127,7 +127,7 @@ TEST_CASE("the baselines' reuse and re-render converge to PT(T)", "[rerender]") 
         HostScene host = prepare_scene(s, &t, small());
         DeviceScene dscene = upload_scene(test::test_device(), host);
         Rjn16Samples r =
-            render_rjn16_samples(test::test_device(), test::test_program(), dscene, 256, 42, true);
+            render_rjn16_samples(test::test_device(), test::test_program(), dscene, 256, 42, true, true);
         std::vector<float> reuse(r.mean_d.size());
         for (size_t i = 0; i < reuse.size(); ++i)
             reuse[i] = src.rgb[i] + r.mean_d[i];

@@ -80,11 +80,12 @@ void reference_difference(const SceneDesc& s, const SceneDesc& t, std::vector<fl
 // The difference chain's film against independent PT(T) - PT(S): every block and the image mean
 // (t-tests at alpha 0.01), no non-finite or clamped splat. Returns the reference mean.
 std::vector<float> check_difference_matches_pt(const SceneDesc& source, const SceneDesc& target,
-                                               uint32_t seed) {
+                                               uint32_t seed, bool russian_roulette = false) {
     std::vector<float> ref_mean, ref_var;
     reference_difference(source, target, ref_mean, ref_var);
-    MltResult d =
-        test::mlt_desc(source, &target, chain_options(MLT_TARGET_DIFFERENCE, seed), small());
+    MltOptions o = chain_options(MLT_TARGET_DIFFERENCE, seed);
+    o.russian_roulette = russian_roulette;
+    MltResult d = test::mlt_desc(source, &target, o, small());
     CHECK(d.stats.counts[MLT_STAT_NONFINITE] == 0);
     CHECK(d.stats.counts[MLT_STAT_CLAMPED] == 0);
     test::BlockTestResult blocks = test::block_t_test(d.film_a, ref_mean, ref_var, 32, 32, 8, 0.01);
@@ -141,6 +142,14 @@ TEST_CASE("the two-scene difference equals PT(T) - PT(S)", "[two-scene]") {
         INFO(c.name);
         check_difference_matches_pt(c.source, c.target, seed++);
     }
+}
+
+TEST_CASE("with Russian roulette, the two-scene difference still equals PT(T) - PT(S)",
+          "[two-scene][rr]") {
+    // One roulette decision from the larger of the two throughputs keeps S and T on one path,
+    // so D stays unbiased even where the edit changes the throughput (here: a gold box).
+    SceneDesc s = test::cornell_box();
+    check_difference_matches_pt(s, with_material(s, "TallBox", conductor(0.2f)), 40, true);
 }
 
 TEST_CASE("the two-scene chain's h and f shares reproduce PT(S) and PT(T)", "[two-scene]") {

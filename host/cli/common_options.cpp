@@ -22,6 +22,10 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
     sub.add_option("--maxdepth", o.max_depth,
                    "Maximum number of scattering events (default: the scene's Integrator maxdepth)")
         ->check(CLI::NonNegativeNumber);
+    sub.add_option("--rr", o.rr,
+                   "Russian roulette: auto (on for path tracing from scratch, the source image "
+                   "and rjn16; off for the Metropolis chains), on, or off")
+        ->check(CLI::IsMember({"auto", "on", "off"}));
     sub.add_flag("-q,--quiet", o.quiet, "No progress line or summary on stderr");
     sub.add_flag("--lenient", o.lenient,
                  "Substitute grey diffuse for unsupported materials and skip unsupported shapes, "
@@ -126,6 +130,10 @@ std::string output_exr_path(const CommonOptions& o, const SceneDesc& scene) {
 
 std::string png_path_for(const std::string& exr_path) {
     return exr_path.substr(0, exr_path.size() - 4) + ".png";
+}
+
+bool russian_roulette(const CommonOptions& o, bool chain) {
+    return o.rr == "on" || (o.rr == "auto" && !chain);
 }
 
 } // namespace mltedit::cli

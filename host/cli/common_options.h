@@ -24,7 +24,12 @@ struct CommonOptions {
     bool quiet = false;
     bool lenient = false;
     bool half = false; // write the EXR channels as 16-bit half floats
+    std::string rr = "auto"; // --rr: auto, on or off (russian_roulette)
 };
+
+// Whether --rr turns Russian roulette on for the Metropolis chains (chain) or for independent-
+// sample path tracing (!chain): auto means on for path tracing, off for the chains.
+bool russian_roulette(const CommonOptions& o, bool chain);
 
 void add_common_options(CLI::App& sub, CommonOptions& o);
 

@@ -62,6 +62,7 @@ RenderedImage render_image(const RenderCli& c, Device& device, const cl::Program
         pt.spp = spp;
         pt.seed = c.o.seed;
         pt.quiet = c.o.quiet;
+        pt.russian_roulette = russian_roulette(c.o, false);
         return render_path_traced(device, program, scene, pt);
     }
     MltOptions mo = c.mlt;
@@ -69,6 +70,7 @@ RenderedImage render_image(const RenderCli& c, Device& device, const cl::Program
     mo.spp = spp;
     mo.seed = c.o.seed;
     mo.quiet = c.o.quiet;
+    mo.russian_roulette = russian_roulette(c.o, true);
     return render_mlt_image(device, program, scene, mo, out.metadata);
 }
 
@@ -79,6 +81,7 @@ void add_render_metadata(const RenderCli& c, const RenderedImage& img, const Hos
     md["mltedit:spp"] = std::to_string(img.spp);
     md["mltedit:seed"] = std::to_string(c.o.seed);
     md["mltedit:maxdepth"] = std::to_string(host.info.max_depth);
+    md["mltedit:russian_roulette"] = russian_roulette(c.o, c.integrator != "path") ? "on" : "off";
     md["mltedit:device"] = device.description();
     md["mltedit:render_seconds"] = fmt::format("{:.3f}", img.seconds);
     md["mltedit:scene"] = source.path;

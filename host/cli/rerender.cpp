@@ -99,6 +99,8 @@ RerenderOptions rerender_options(const RerenderCli& c, const RerenderMethodInfo&
     ro.seed = c.common.seed;
     ro.quiet = c.common.quiet;
     ro.mlt = c.mlt;
+    ro.mlt.russian_roulette = russian_roulette(c.common, true);
+    ro.rr_paths = russian_roulette(c.common, false);
     ro.nlm = c.nlm;
     ro.variance = c.variance == "per-sample" ? VarianceMode::PerSample : VarianceMode::Batch;
     ro.importance_noise = c.importance_noise;
@@ -111,6 +113,7 @@ SourceRequest source_request(const RerenderCli& c) {
     r.spp = c.source_spp;
     r.seed = c.common.seed;
     r.force = c.force_source;
+    r.russian_roulette = russian_roulette(c.common, false);
     r.quiet = c.common.quiet;
     return r;
 }

@@ -12,8 +12,8 @@
 namespace mltedit {
 
 double run_passes(Device& device, cl::Kernel& kernel, KernelArgs& args, size_t pass_arg,
-                  size_t pixels, int spp, int per_pass, uint32_t seed, const char* label,
-                  bool quiet) {
+                  size_t pixels, int spp, int per_pass, uint32_t seed, bool russian_roulette,
+                  const char* label, bool quiet) {
     Progress progress(label, quiet);
     auto t0 = std::chrono::steady_clock::now();
     for (int begin = 0; begin < spp; begin += per_pass) {
@@ -21,6 +21,7 @@ double run_passes(Device& device, cl::Kernel& kernel, KernelArgs& args, size_t p
         pass.seed = seed;
         pass.sample_begin = (uint)begin;
         pass.samples = (uint)std::min(per_pass, spp - begin);
+        pass.rr = russian_roulette ? 1u : 0u;
         args.reset(pass_arg, pass);
         run_kernel_1d(device, kernel, pixels);
         int done = begin + (int)pass.samples;
@@ -105,7 +106,7 @@ RenderedImage render_path_traced(Device& device, const cl::Program& program,
                        ? options.samples_per_pass
                        : (int)std::clamp<size_t>((1u << 20) / std::max<size_t>(pixels, 1), 1, 64);
     img.seconds = run_passes(device, k, args, pass_arg, pixels, options.spp, per_pass, options.seed,
-                             "render", options.quiet);
+                             options.russian_roulette, "render", options.quiet);
     img.paths = (uint64_t)pixels * (uint64_t)options.spp;
     resolve_pt(device, b, pixels, options.spp, img);
     return img;

@@ -17,6 +17,9 @@ struct PathTraceOptions {
     // Samples per pixel per kernel launch; 0 chooses about 2^20 paths per launch. Part of the
     // determinism contract: the same value gives the same bits.
     int samples_per_pass = 0;
+    // Russian roulette (kernels/shared/integrator/path_sampler.h): on by default for path
+    // tracing from scratch, as in pbrt-v4 and Mitsuba; --rr off turns it off.
+    bool russian_roulette = true;
 };
 
 struct RenderedImage {
@@ -37,10 +40,11 @@ RenderedImage render_path_traced(Device& device, const cl::Program& program,
 
 // The pass loop of the independent-sample kernels (render_pt, render_rjn16): launches `kernel`
 // over `pixels` work-items in passes of at most `per_pass` samples per pixel until `spp` are
-// done, re-setting the PtPass argument at `pass_arg` (seed, first sample, count) each time, with
-// a progress line "label: ... done/spp spp". Returns the passes' wall time in seconds.
+// done, re-setting the PtPass argument at `pass_arg` (seed, first sample, count, Russian
+// roulette) each time, with a progress line "label: ... done/spp spp". Returns the passes' wall
+// time in seconds.
 double run_passes(Device& device, cl::Kernel& kernel, KernelArgs& args, size_t pass_arg,
-                  size_t pixels, int spp, int per_pass, uint32_t seed, const char* label,
-                  bool quiet);
+                  size_t pixels, int spp, int per_pass, uint32_t seed, bool russian_roulette,
+                  const char* label, bool quiet);
 
 } // namespace mltedit

@@ -38,6 +38,10 @@ struct MltOptions {
     bool large_step_mis = true;
     bool b_from_large_steps = true;
     uint32_t burnin = 0; // mutations per chain run before the first splat
+    // Russian roulette in the chains (path_sampler.h): the states then carry max_depth more
+    // dimensions, one per bounce. Off by default (--rr auto): at the chains' depths it costs
+    // the mutation of those dimensions for little saving (README, "Russian roulette").
+    bool russian_roulette = false;
     uint32_t seed = 0;
     bool quiet = false;
     // MLT_TARGET_PAIR: the pixel factor Y(|D~_j|) + eps of Q (one float per pixel); empty = 1.

@@ -12,7 +12,8 @@ namespace mltedit {
 RerenderOutput rerender_rjn16(const RerenderInput& in, const RerenderOptions& o) {
     RerenderOutput out = start_output(in);
     Rjn16Samples s = render_rjn16_samples(in.device, in.program, in.scene,
-                                          (int)std::lround(o.n1 + o.n2), o.seed, o.quiet);
+                                          (int)std::lround(o.n1 + o.n2), o.seed, o.rr_paths,
+                                          o.quiet);
     out.seconds["rjn16 sampling"] = s.seconds;
     out.metadata["mltedit:traces"] = std::to_string(s.traces);
     blend_reuse_rerender(in, o, s.mean_d, s.mean_f, s.moments, out);

@@ -45,6 +45,8 @@ struct RerenderOptions {
     // to Y|D~| (ours only): step 2 then also samples where H_M is noisy, so that the re-render
     // estimate can stand in for it there. Any frozen positive factor keeps step 2 unbiased.
     double importance_noise = 0.25;
+    // Russian roulette in rjn16's independent samples (the chains' is mlt.russian_roulette).
+    bool rr_paths = true;
 };
 
 // The estimates are images (the output's EXR layers); pssmlt fills final_rgb and variance only.

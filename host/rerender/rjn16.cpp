@@ -41,7 +41,8 @@ void resolve(const std::vector<std::vector<float>>& acc, size_t pixels, int spp,
 } // namespace
 
 Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
-                                  const DeviceScene& scene, int spp, uint32_t seed, bool quiet) {
+                                  const DeviceScene& scene, int spp, uint32_t seed,
+                                  bool russian_roulette, bool quiet) {
     if (scene.info.num_scenes != 2u)
         throw std::logic_error("render_rjn16_samples needs a two-scene upload");
     if (spp <= 0) throw std::invalid_argument("RJN16 needs at least one sample per pixel");
@@ -64,7 +65,8 @@ Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
     int per_pass = (int)std::clamp<size_t>((1u << 19) / std::max<size_t>(pixels, 1), 1, 64);
     Rjn16Samples out;
     out.seconds =
-        run_passes(device, k, args, pass_arg, pixels, spp, per_pass, seed, "rjn16", quiet);
+        run_passes(device, k, args, pass_arg, pixels, spp, per_pass, seed, russian_roulette, "rjn16",
+                   quiet);
     out.spp = spp;
     out.traces = 2ull * pixels * (uint64_t)spp;
     std::vector<std::vector<float>> host(kAccumulators, std::vector<float>(pixels * 4));

@@ -20,6 +20,7 @@ struct Rjn16Samples {
 
 // `scene` must be a two-scene upload (materials_s = S, materials_t = T).
 Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
-                                  const DeviceScene& scene, int spp, uint32_t seed, bool quiet);
+                                  const DeviceScene& scene, int spp, uint32_t seed,
+                                  bool russian_roulette, bool quiet);
 
 } // namespace mltedit

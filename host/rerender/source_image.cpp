@@ -28,6 +28,7 @@ SourceImage render_and_cache(Device& device, const cl::Program& program, const H
     PathTraceOptions pt;
     pt.spp = r.spp;
     pt.seed = r.seed;
+    pt.russian_roulette = r.russian_roulette;
     pt.quiet = r.quiet;
     RenderedImage img = render_path_traced(device, program, ds, pt);
     Image out;
@@ -38,6 +39,7 @@ SourceImage render_and_cache(Device& device, const cl::Program& program, const H
     out.metadata["mltedit:scene_hash"] = hash;
     out.metadata["mltedit:spp"] = std::to_string(pt.spp);
     out.metadata["mltedit:integrator"] = "path";
+    out.metadata["mltedit:russian_roulette"] = r.russian_roulette ? "on" : "off";
     std::filesystem::create_directories(std::filesystem::path(path).parent_path());
     write_exr(path, out);
     SourceImage src;
@@ -96,8 +98,10 @@ SourceImage obtain_source_image(Device& device, const cl::Program& program, cons
     const std::string hash = fmt::format("{:016x}", scene_hash(s_host));
     const int w = (int)s_host.info.width, h = (int)s_host.info.height;
     if (!r.path.empty()) return read_and_check(r.path, w, h, hash, r);
-    const std::string path =
-        fmt::format("{}/sources/{}-{}spp-seed{}.exr", cache_root_dir(), hash, r.spp, r.seed);
+    // Russian roulette changes the bits, not what is estimated: its renders get their own name
+    // (those of mltedit before roulette existed keep theirs, and are the "off" ones).
+    const std::string path = fmt::format("{}/sources/{}-{}spp-seed{}{}.exr", cache_root_dir(), hash,
+                                         r.spp, r.seed, r.russian_roulette ? "-rr" : "");
     if (!std::filesystem::exists(path)) {
         if (!r.quiet)
             fmt::print(stderr, "source: path tracing S at {} spp (cached as {})\n", r.spp, path);

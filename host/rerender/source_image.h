@@ -24,6 +24,7 @@ struct SourceRequest {
     int spp = 4096;     // --source-spp
     uint32_t seed = 0;  // --seed
     bool force = false; // --force-source: accept a file of unknown or different origin
+    bool russian_roulette = true; // --rr, for the path tracing of S (part of the cache's name)
     bool quiet = false;
 };
 

@@ -15,20 +15,21 @@ const cl::Program& test_program() {
 }
 
 RenderedImage render_desc(const SceneDesc& scene, int spp, uint32_t seed,
-                          const SceneOverrides& overrides) {
+                          const SceneOverrides& overrides, bool russian_roulette) {
     HostScene host = prepare_scene(scene, nullptr, overrides);
     DeviceScene dscene = upload_scene(test_device(), host);
     PathTraceOptions opt;
     opt.spp = spp;
     opt.seed = seed;
     opt.quiet = true;
+    opt.russian_roulette = russian_roulette;
     return render_path_traced(test_device(), test_program(), dscene, opt);
 }
 
 RenderedImage render_text(const std::string& pbrt_text, int spp, uint32_t seed,
-                          const SceneOverrides& overrides) {
+                          const SceneOverrides& overrides, bool russian_roulette) {
     SceneDesc scene = load_scene_from_string(pbrt_text, "<test scene>", MLTEDIT_SOURCE_DIR);
-    return render_desc(scene, spp, seed, overrides);
+    return render_desc(scene, spp, seed, overrides, russian_roulette);
 }
 
 MltResult mlt_desc(const SceneDesc& scene, const SceneDesc* target, const MltOptions& options,

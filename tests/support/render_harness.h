@@ -15,13 +15,14 @@ namespace mltedit::test {
 Device& test_device();
 const cl::Program& test_program();
 
-// Loads `pbrt_text` (relative paths against MLTEDIT_SOURCE_DIR) and path traces it.
+// Loads `pbrt_text` (relative paths against MLTEDIT_SOURCE_DIR) and path traces it (with
+// Russian roulette unless told otherwise, as the product does).
 RenderedImage render_text(const std::string& pbrt_text, int spp, uint32_t seed,
-                          const SceneOverrides& overrides = {});
+                          const SceneOverrides& overrides = {}, bool russian_roulette = true);
 
 // Path traces an already loaded scene.
 RenderedImage render_desc(const SceneDesc& scene, int spp, uint32_t seed,
-                          const SceneOverrides& overrides = {});
+                          const SceneOverrides& overrides = {}, bool russian_roulette = true);
 
 // Runs the Metropolis chains on a scene (single-scene if target is null, else S = scene, T =
 // target).

@@ -220,7 +220,7 @@ typedef struct {
     uint seed;
     uint sample_begin;
     uint samples;
-    uint pad;
+    uint rr; // 1: Russian roulette (path_sampler.h) from dimension MLT_NUM_DIMS(max_depth) on
 } PtPass;
 
 // ------------------------------------------------------------------- Metropolis (PSSMLT) chains
@@ -235,7 +235,8 @@ typedef struct {
 typedef struct {
     uint seed;
     uint target; // MLT_TARGET_*
-    uint dims;   // primary-sample dimensions per state: MLT_NUM_DIMS(max_depth)
+    uint dims;   // primary-sample dimensions per state: MLT_NUM_DIMS(max_depth), plus max_depth
+                 // Russian-roulette dimensions when the chains use it (mlt_rr_base)
     uint chains; // chains in all batches together
     uint chains_per_batch;
     uint bootstrap_per_batch;

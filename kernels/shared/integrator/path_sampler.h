@@ -4,7 +4,16 @@
 //
 // Dimensions: 2 for the raster position (chosen by the caller), then a fixed block of 6 per bounce:
 // [lobe, direction u, direction v, light choice, light u, light v], so that changing one vertex
-// never shifts the meaning of the others. No Russian roulette.
+// never shifts the meaning of the others. Russian roulette, where the caller turns it on, reads
+// one more block after those, one dimension per bounce (MLT_NUM_DIMS(max_depth) + bounce), so it
+// too never shifts another dimension, and a chain without it carries no unused dimensions.
+//
+// Russian roulette (pbrt-v4's rule, from the second scattering event on): the path goes on with
+// probability min(1, t), t the largest component of the throughputs of all scenes (over the
+// common scale of path_state.h, which is the throughput over its pdf with one scene), and each
+// survivor's throughputs are divided by it. One decision from a quantity both scenes share keeps S
+// and T on the same path, so every C^g_r stays unbiased and their difference too; the shared
+// denominators are untouched.
 //
 // Estimator. A path x_0 (camera) .. x_k (emitter) with directions w_i = x_i -> x_{i+1} has, per
 // scene r', two techniques (ALGORITHM.md §2):
@@ -124,8 +133,23 @@ MLT_FN int path_sample_bsdf(const SampleSource* src, uint base, uint r, uint ns,
     return pdf[r].v != 0.0f;
 }
 
-// Traces the path of `src` with scene r's BSDF sampling from raster position `raster`.
-MLT_FN PathResult trace_path(const SceneView* sc, const SampleSource* src, uint r, float2 raster) {
+// Russian roulette after bounce `bounce` from dimension rr_dim: returns 0 when the path ends,
+// else divides every throughput by the survival probability.
+MLT_FN int path_roulette(const SampleSource* src, uint rr_dim, uint ns, PathState* st) {
+    float t = 0.0f;
+    for (uint s = 0; s < ns; ++s)
+        t = fmax(t, max_component(st->T[s].v));
+    if (!(t < 1.0f)) return 1;
+    if (!(sample_dim(src, rr_dim) < t)) return 0;
+    for (uint s = 0; s < ns; ++s)
+        st->T[s].v = st->T[s].v / t;
+    return 1;
+}
+
+// Traces the path of `src` with scene r's BSDF sampling from raster position `raster`. rr_base:
+// the first Russian-roulette dimension (MLT_NUM_DIMS(max_depth)), or 0 for none.
+MLT_FN PathResult trace_path(const SceneView* sc, const SampleSource* src, uint r, float2 raster,
+                             uint rr_base) {
     const uint ns = sc->info.num_scenes;
     PathResult res;
     PathState st;
@@ -159,6 +183,7 @@ MLT_FN PathResult trace_path(const SceneView* sc, const SampleSource* src, uint 
         if (!path_sample_bsdf(src, base, r, ns, wo, &v, &bs, f, pdf)) break;
         // Terminate only when both throughputs are zero (ALGORITHM.md §2, tracing rules).
         if (!path_extend(&st, ns, f, pdf, fabs(bs.wi.z), v.nondelta)) break;
+        if (rr_base != 0u && bounce >= 1u && !path_roulette(src, rr_base + bounce, ns, &st)) break;
         float3 wi_world = frame_to_world(frame, bs.wi);
         prev_p = sp.p;
         ray.o = offset_ray_origin(sp.p, sp.ng, wi_world);
