@@ -21,17 +21,21 @@ using mltedit::test::TempDir;
 namespace {
 
 // Per-pixel z-test of img against expected(x, y); pixels with zero variance must match to 1e-5
-// (every sample of such a pixel has the same value). Then the same test on the sum over all
-// tested pixels, which detects a small bias that no single pixel's noise would reveal. Returns
-// the number of failures.
+// (every sample of such a pixel has the same value). Then the same test on each channel's sum
+// over all tested pixels, which detects a small bias that no single pixel's noise would reveal
+// (per channel: a pixel's channels come from the same paths, so their errors are correlated and
+// the variance of a sum over channels is not the sum of their variances). Returns the number of
+// failures.
 template <class F>
 int z_test_pixels(const RenderedImage& img, F expected, double alpha, int* tested_out = nullptr) {
     int tested = 0, failures = 0;
     for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x)
             if (!std::isnan(expected(x, y, 0))) ++tested;
-    double z_crit = stats::normal_quantile(1.0 - stats::sidak_alpha(alpha, tested + 1) / 2.0);
-    double sum_err = 0, sum_var = 0;
+    // Šidák over every test made: three channels per pixel and the three channel sums.
+    double z_crit =
+        stats::normal_quantile(1.0 - stats::sidak_alpha(alpha, 3 * tested + 3) / 2.0);
+    double sum_err[3] = {0, 0, 0}, sum_var[3] = {0, 0, 0};
     for (int y = 0; y < img.height; ++y) {
         for (int x = 0; x < img.width; ++x) {
             for (int c = 0; c < 3; ++c) {
@@ -39,8 +43,8 @@ int z_test_pixels(const RenderedImage& img, F expected, double alpha, int* teste
                 if (std::isnan(e)) continue;
                 size_t i = ((size_t)y * img.width + x) * 3 + c;
                 double m = img.mean[i], v = img.variance[i];
-                sum_err += m - e;
-                sum_var += v;
+                sum_err[c] += m - e;
+                sum_var[c] += v;
                 bool ok = v > 0 ? std::fabs(m - e) / std::sqrt(v) < z_crit
                                 : std::fabs(m - e) <= 1e-5 * std::max(1.0, std::fabs(e));
                 if (!ok) {
@@ -53,10 +57,12 @@ int z_test_pixels(const RenderedImage& img, F expected, double alpha, int* teste
             }
         }
     }
-    if (sum_var > 0 && std::fabs(sum_err) / std::sqrt(sum_var) >= z_crit) {
-        UNSCOPED_INFO(
-            fmt::format("sum over pixels: error {} with sd {}", sum_err, std::sqrt(sum_var)));
-        ++failures;
+    for (int c = 0; c < 3; ++c) {
+        if (sum_var[c] > 0 && std::fabs(sum_err[c]) / std::sqrt(sum_var[c]) >= z_crit) {
+            UNSCOPED_INFO(fmt::format("channel {} summed over pixels: error {} with sd {}", c,
+                                      sum_err[c], std::sqrt(sum_var[c])));
+            ++failures;
+        }
     }
     if (tested_out) *tested_out = tested;
     return failures;
