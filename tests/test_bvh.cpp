@@ -6,6 +6,7 @@
 #include "host/upload/bvh.h"
 #include "host/upload/bvh4.h"
 #include "host/upload/geometry.h"
+#include "host/upload/scene_hash.h"
 
 #include <catch2/catch.hpp>
 
@@ -506,4 +507,20 @@ TEST_CASE("bvh: shared scenes match brute force", "[bvh][scenes]") {
         Rng rng(5);
         CHECK(count_mismatches(g, random_rays(g, rays, rng)) == 0);
     }
+}
+
+TEST_CASE("bvh: the scene hash does not depend on how the BVH is laid out", "[bvh]") {
+    // Source images are checked by this fingerprint (rerender --source): a new tree layout
+    // (issue 12 made it 4-wide, with fewer nodes) must not disown the renders of the same scene.
+    Rng rng(7);
+    SceneDesc scene = triangle_soup(50, rng);
+    HostScene host = prepare_scene(scene, nullptr, SceneOverrides{});
+    const uint64_t h = scene_hash(host);
+    HostScene other_tree = host;
+    other_tree.info.num_nodes += 5;
+    other_tree.geometry.nodes.resize(other_tree.geometry.nodes.size() + 5);
+    CHECK(scene_hash(other_tree) == h);
+    HostScene moved = host; // what the scene is does count
+    moved.geometry.vertices[0].p[0] += 1.0f;
+    CHECK(scene_hash(moved) != h);
 }

@@ -17,6 +17,7 @@ uint64_t scene_hash(const HostScene& host) {
     Fnv1a64 h;
     SceneInfo info = host.info;
     info.num_scenes = 1; // the fingerprint describes the source scene alone
+    info.num_nodes = 0;  // and not how its BVH is laid out (issue 12 made it 4-wide)
     h.add(&info, sizeof info);
     add_vector(h, host.geometry.vertices);
     add_vector(h, host.geometry.prims);
