@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -157,6 +158,72 @@ std::string Device::description() const {
                        entry_.compute_units);
 }
 
+namespace {
+
+// A kernel-cache entry is a 32-byte header and the driver's binary: the magic "MLTEDITK", a
+// format version, the payload's length and its FNV-1a 64 checksum. The header is checked before
+// the driver sees a byte, because drivers trust what they are given: PoCL crashes on a truncated
+// binary (SIGSEGV, or an assertion in pocl_binary_deserialize) and so would every later run.
+constexpr char kCacheMagic[8] = {'M', 'L', 'T', 'E', 'D', 'I', 'T', 'K'};
+constexpr uint32_t kCacheVersion = 1;
+struct CacheHeader {
+    char magic[8];
+    uint32_t version;
+    uint32_t reserved;
+    uint64_t length;
+    uint64_t checksum;
+};
+static_assert(sizeof(CacheHeader) == 32, "the cache header is 32 bytes");
+
+uint64_t checksum(const unsigned char* data, size_t size) {
+    return Fnv1a64().add(data, size).value();
+}
+
+// The payload of a cache entry; an empty vector, with the reason in *why, when it is unusable.
+std::vector<unsigned char> read_cache_entry(const std::string& file, std::string* why) {
+    std::ifstream in{file, std::ios::binary};
+    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), {});
+    CacheHeader h{};
+    if (bytes.size() < sizeof h) {
+        *why = fmt::format("{} bytes, shorter than its header", bytes.size());
+        return {};
+    }
+    std::memcpy(&h, bytes.data(), sizeof h);
+    const uint64_t payload = bytes.size() - sizeof h;
+    if (std::memcmp(h.magic, kCacheMagic, sizeof h.magic) != 0 || h.version != kCacheVersion)
+        *why = "written by another version of mltedit, or not a kernel-cache entry";
+    else if (h.length != payload)
+        *why = fmt::format("truncated or padded: {} bytes of binary, the header says {}", payload,
+                           h.length);
+    else if (h.checksum != checksum(bytes.data() + sizeof h, payload))
+        *why = "checksum mismatch";
+    else
+        return std::vector<unsigned char>(bytes.begin() + sizeof h, bytes.end());
+    return {};
+}
+
+// Writes the entry atomically (a temporary file renamed into place); a failure is not an error,
+// only a slower next start.
+void write_cache_entry(const std::string& dir, const std::string& file,
+                       const std::vector<unsigned char>& binary) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    CacheHeader h{};
+    std::memcpy(h.magic, kCacheMagic, sizeof h.magic);
+    h.version = kCacheVersion;
+    h.length = binary.size();
+    h.checksum = checksum(binary.data(), binary.size());
+    std::string tmp = fmt::format("{}.tmp-{}", file, ::getpid());
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(&h), sizeof h);
+    out.write(reinterpret_cast<const char*>(binary.data()), (std::streamsize)binary.size());
+    out.close();
+    if (out) std::filesystem::rename(tmp, file, ec);
+    if (!out || ec) std::filesystem::remove(tmp, ec);
+}
+
+} // namespace
+
 cl::Program Device::build_program(const std::string& source, const std::string& options,
                                   ProgramBuildStats* stats) {
     auto t0 = std::chrono::steady_clock::now();
@@ -172,16 +239,22 @@ cl::Program Device::build_program(const std::string& source, const std::string& 
 
     cl::Program program;
     bool built = false;
-    if (std::ifstream in{file, std::ios::binary}) {
-        std::vector<unsigned char> bin((std::istreambuf_iterator<char>(in)), {});
-        try {
-            cl::Program::Binaries bins{bin};
-            program = cl::Program(context_, devs, bins);
-            program.build(devs, opts.c_str());
-            built = true;
-            local.cache_hit = true;
-        } catch (const cl::Error&) {
-            built = false; // stale or corrupt cache entry: rebuild from source below
+    if (std::filesystem::exists(file)) {
+        std::string why;
+        std::vector<unsigned char> bin = read_cache_entry(file, &why);
+        if (bin.empty()) {
+            fmt::print(stderr, "mltedit: warning: kernel cache entry {} is unusable ({}); "
+                               "rebuilding it\n", file, why);
+        } else {
+            try {
+                cl::Program::Binaries bins{bin};
+                program = cl::Program(context_, devs, bins);
+                program.build(devs, opts.c_str());
+                built = true;
+                local.cache_hit = true;
+            } catch (const cl::Error&) {
+                built = false; // a binary the driver refuses (another driver): rebuild below
+            }
         }
     }
     if (!built) {
@@ -197,19 +270,10 @@ cl::Program Device::build_program(const std::string& source, const std::string& 
             throw OpenClError(fmt::format("OpenCL program build failed on {} ({}):\n{}",
                                           description(), cl_error_name(e.err()), log));
         }
-        // Store the binary; a failure to cache is not an error, only a slower next start.
+        // Store the binary (replacing a damaged entry).
         try {
             std::vector<std::vector<unsigned char>> bins = program.getInfo<CL_PROGRAM_BINARIES>();
-            if (!bins.empty() && !bins[0].empty()) {
-                std::error_code ec;
-                std::filesystem::create_directories(dir, ec);
-                std::string tmp = fmt::format("{}.tmp-{}", file, ::getpid());
-                std::ofstream out(tmp, std::ios::binary);
-                out.write(reinterpret_cast<const char*>(bins[0].data()), bins[0].size());
-                out.close();
-                if (out) std::filesystem::rename(tmp, file, ec);
-                if (!out || ec) std::filesystem::remove(tmp, ec);
-            }
+            if (!bins.empty() && !bins[0].empty()) write_cache_entry(dir, file, bins[0]);
         } catch (const cl::Error&) {
         }
     }
