@@ -1,6 +1,8 @@
 // mesh_loader.cpp: PLY and OBJ through OpenMesh's readers into a polygon soup (see mesh_loader.h).
 #include "meshio/mesh_loader.h"
 
+#include "meshio/ply_header.h"
+
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
@@ -164,6 +166,8 @@ MeshData load_mesh_file(const std::string& path, const SourceLoc& where) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec))
         throw SceneError(where, "mesh file '" + path + "' does not exist");
+
+    if (ext == ".ply") check_ply_header(path, where); // before OpenMesh trusts it
 
     SoupImporter soup;
     std::string log;

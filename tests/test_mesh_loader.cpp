@@ -2,7 +2,11 @@
 #include "meshio/mesh_loader.h"
 #include "tests/support/scene_text.h"
 
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <future>
 
 using namespace mltedit;
 using mltedit_test::load_text;
@@ -139,14 +143,72 @@ TEST_CASE("bad mesh files fail with the file and the Shape's location", "[mesh]"
         no_faces += "0 0 0 0 0 1 0 0\n";
     CHECK_THAT(error_of(dir.write("empty.ply", no_faces)), Catch::Contains("has no triangles"));
 
+    // A body cut short: below what the header's counts need at the least, the header check
+    // says so; above it, OpenMesh's reader finds the end of the file.
     std::string truncated = binary_ply(false);
-    truncated.resize(truncated.size() - 30);
+    truncated.resize(truncated.size() - 10);
     CHECK_THAT(error_of(dir.write("cut.ply", truncated)),
                Catch::Contains("cannot read mesh file") &&
                    Catch::Contains("(OpenMesh: Unexpected end of file while reading.)"));
+    truncated.resize(truncated.size() - 20);
+    CHECK_THAT(error_of(dir.write("cut2.ply", truncated)),
+               Catch::Contains("need at least 162 bytes, but only 160 follow it"));
 
     CHECK_THAT(error_of(dir.write("junk.ply", "this is not a ply file\n")),
-               Catch::Contains("cannot read mesh file"));
+               Catch::Contains("not a PLY file"));
+}
+
+namespace {
+
+// error_of, on a thread with a deadline: before the header check, OpenMesh never returned from
+// these files (or ate memory until std::bad_alloc), so a hang must fail the test, not stall it.
+std::string error_within(const std::string& path, int seconds) {
+    auto result = std::async(std::launch::async, [path] {
+        try {
+            load_mesh_file(path, kWhere);
+        } catch (const SceneError& e) {
+            return std::string(e.what());
+        } catch (const std::exception& e) {
+            return std::string("not a SceneError: ") + e.what();
+        }
+        return std::string("no error");
+    });
+    if (result.wait_for(std::chrono::seconds(seconds)) != std::future_status::ready) {
+        std::fprintf(stderr, "load_mesh_file(%s) did not return within %d s\n", path.c_str(),
+                     seconds);
+        std::_Exit(1); // the reader's thread cannot be stopped; end the test as a failure
+    }
+    return result.get();
+}
+
+} // namespace
+
+TEST_CASE("PLY headers that do not end, or promise more than the file holds, are refused",
+          "[mesh]") {
+    TempDir dir;
+    std::string header = ply_header("binary_little_endian");
+    const size_t end = header.find("end_header");
+    REQUIRE(end != std::string::npos);
+    std::string no_end = header.substr(0, end) + "0123456789"; // no end_header, some bytes
+    CHECK_THAT(error_within(dir.write("noend.ply", no_end), 30),
+               Catch::Contains("noend.ply': no 'end_header' line") &&
+                   Catch::Contains("truncated or damaged"));
+    std::string cut_early = header.substr(0, header.find("element face") + 9);
+    CHECK_THAT(error_within(dir.write("early.ply", cut_early), 30),
+               Catch::Contains("no 'end_header' line"));
+    // Cut right after the header: 5 vertices and 2 faces declared, nothing follows.
+    CHECK_THAT(error_within(dir.write("empty-body.ply", header), 30),
+               Catch::Contains("declares 5 vertex, 2 face") && Catch::Contains("truncated"));
+    // A count the file could never hold.
+    std::string huge = "ply\nformat binary_little_endian 1.0\nelement vertex 100000000\n"
+                       "property float x\nproperty float y\nproperty float z\nend_header\n" +
+                       std::string(1000, '\0');
+    CHECK_THAT(error_within(dir.write("huge.ply", huge), 30),
+               Catch::Contains("100000000 vertex, which need at least 1200000000 bytes, but only "
+                               "1000 follow it"));
+    std::string bad_count = "ply\nformat ascii 1.0\nelement vertex -3\nend_header\n";
+    CHECK_THAT(error_within(dir.write("count.ply", bad_count), 30),
+               Catch::Contains("header line 3: expected 'element NAME COUNT'"));
 }
 
 TEST_CASE("OBJ: polygons triangulated, vertices split where texture coordinates differ", "[mesh]") {
