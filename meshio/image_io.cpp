@@ -11,6 +11,8 @@
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
 
+#include <optional>
+
 #include <array>
 #include <set>
 
@@ -48,9 +50,10 @@ const ImageLayer* Image::find_layer(const std::string& name) const {
     return nullptr;
 }
 
-void write_exr(const std::string& path, const Image& image) {
+void write_exr(const std::string& path, const Image& image, OutputSet* set) {
     validate(path, image);
-    AtomicFile file(path);
+    std::optional<AtomicFile> own;
+    AtomicFile& file = set ? set->add(path) : own.emplace(path);
     try {
         Imf::Header header(image.width, image.height);
         header.compression() = Imf::ZIP_COMPRESSION;
@@ -85,7 +88,7 @@ void write_exr(const std::string& path, const Image& image) {
     } catch (const std::exception& e) {
         throw ImageError("cannot write '" + path + "': " + e.what());
     }
-    file.commit();
+    if (!set) file.commit();
 }
 
 Image read_exr(const std::string& path) {

@@ -5,6 +5,8 @@
 // or interrupted write never leaves a partial file under the final name.
 #pragma once
 
+#include "meshio/atomic_file.h"
+
 #include <cstdint>
 #include <map>
 #include <stdexcept>
@@ -37,7 +39,8 @@ class ImageError : public std::runtime_error {
 
 // 32-bit float (or, with Image.half, 16-bit half) channels for every layer, metadata as string
 // attributes, ZIP compression.
-void write_exr(const std::string& path, const Image& image);
+// With `set`, the file is only written to its temporary name; set->commit_all() puts it in place.
+void write_exr(const std::string& path, const Image& image, OutputSet* set = nullptr);
 
 // Groups the channels X.R, X.G, X.B into layer X (and R, G, B into layer ""), in channel-name
 // order; groups without R, G or B (alpha, depth, positions) are ignored.
@@ -51,11 +54,12 @@ float srgb_decode(float encoded);
 uint8_t srgb_encode_8bit(float linear);
 
 // Linear RGB to an 8-bit sRGB PNG.
-void write_png_srgb(const std::string& path, const std::vector<float>& rgb, int width, int height);
+void write_png_srgb(const std::string& path, const std::vector<float>& rgb, int width, int height,
+                    OutputSet* set = nullptr);
 
 // A signed image (its luminance) to a blue-white-red PNG: 0 is white, -scale and below full blue,
 // +scale and above full red, linear in between; non-finite pixels are black. scale > 0.
 void write_png_diverging(const std::string& path, const std::vector<float>& rgb, int width,
-                         int height, float scale);
+                         int height, float scale, OutputSet* set = nullptr);
 
 } // namespace mltedit

@@ -7,7 +7,12 @@
 #include <stb_image_write.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <optional>
 
 namespace mltedit {
 
@@ -22,12 +27,33 @@ void check_size(const std::string& path, const std::vector<float>& rgb, int widt
                          " RGB pixels");
 }
 
+void append_bytes(void* context, void* data, int size) {
+    auto* out = static_cast<std::vector<char>*>(context);
+    out->insert(out->end(), static_cast<char*>(data), static_cast<char*>(data) + size);
+}
+
+// Encodes in memory, then writes and checks every byte: stb's own file output ignores fwrite's
+// and fclose's errors, so a full disk left a truncated PNG behind a success (issue 13).
+// MLTEDIT_FAULT_PNG_BYTES=N (for tests) makes the write stop after N bytes, as a full disk does.
 void write_png_8bit(const std::string& path, const std::vector<uint8_t>& pixels, int width,
-                    int height) {
-    AtomicFile file(path);
-    if (!stbi_write_png(file.temp_path().c_str(), width, height, 3, pixels.data(), 3 * width))
-        throw ImageError("cannot write '" + path + "': PNG encoding or file output failed");
-    file.commit();
+                    int height, OutputSet* set) {
+    std::vector<char> png;
+    if (!stbi_write_png_to_func(append_bytes, &png, width, height, 3, pixels.data(), 3 * width))
+        throw ImageError("cannot write '" + path + "': PNG encoding failed");
+    std::optional<AtomicFile> own;
+    AtomicFile& file = set ? set->add(path) : own.emplace(path);
+    size_t limit = png.size();
+    if (const char* fault = std::getenv("MLTEDIT_FAULT_PNG_BYTES"))
+        limit = std::min<size_t>(limit, std::strtoull(fault, nullptr, 10));
+    std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
+    out.write(png.data(), (std::streamsize)limit);
+    out.close();
+    if (!out || limit < png.size())
+        throw ImageError("cannot write '" + path + "': " +
+                         (limit < png.size() ? std::string("no space left on device (fault "
+                                                           "injected by MLTEDIT_FAULT_PNG_BYTES)")
+                                             : std::string(std::strerror(errno))));
+    if (!set) file.commit();
 }
 
 uint8_t quantise(float v) {
@@ -51,15 +77,16 @@ uint8_t srgb_encode_8bit(float linear) {
     return quantise(srgb_encode(linear));
 }
 
-void write_png_srgb(const std::string& path, const std::vector<float>& rgb, int width, int height) {
+void write_png_srgb(const std::string& path, const std::vector<float>& rgb, int width, int height,
+                    OutputSet* set) {
     check_size(path, rgb, width, height);
     std::vector<uint8_t> pixels(rgb.size());
     std::transform(rgb.begin(), rgb.end(), pixels.begin(), srgb_encode_8bit);
-    write_png_8bit(path, pixels, width, height);
+    write_png_8bit(path, pixels, width, height, set);
 }
 
 void write_png_diverging(const std::string& path, const std::vector<float>& rgb, int width,
-                         int height, float scale) {
+                         int height, float scale, OutputSet* set) {
     check_size(path, rgb, width, height);
     if (!(scale > 0.0f) || !std::isfinite(scale))
         throw ImageError("cannot write '" + path + "': diverging scale must be positive");
@@ -77,7 +104,7 @@ void write_png_diverging(const std::string& path, const std::vector<float>& rgb,
         for (int c = 0; c < 3; ++c)
             pixels[i + c] = quantise(1.0f + (end[c] - 1.0f) * a);
     }
-    write_png_8bit(path, pixels, width, height);
+    write_png_8bit(path, pixels, width, height, set);
 }
 
 } // namespace mltedit

@@ -53,6 +53,30 @@ TEST_CASE("scene errors name file, line and column and leave no output", "[cli]"
     CHECK_FALSE(fs::exists(dir.str("out.png")));
 }
 
+TEST_CASE("a preview that cannot be written fails the run and leaves neither file", "[cli]") {
+    // Issue 13: a disk that filled during the PNG write gave exit 0, "wrote", a truncated PNG,
+    // and the EXR kept. MLTEDIT_FAULT_PNG_BYTES stops the PNG write as a full disk would.
+    test::TempDir dir;
+    fs::create_directories(dir.str("out"));
+    for (const std::string cmd :
+         {"render " + kBox + " --resolution 16x16 --spp 2",
+          "render " + kBox + " --resolution 16x16 --spp 2 --integrator difference --edit " +
+              MLTEDIT_SOURCE_DIR "/scenes/cornell-box/edits/tallbox-gold.pbrt"}) {
+        INFO(cmd);
+        test::CliResult r = test::run_mltedit(cmd + " -o " + dir.str("out/x.exr"),
+                                              "MLTEDIT_FAULT_PNG_BYTES=100");
+        CHECK(r.status != 0);
+        CHECK_THAT(r.output, Catch::Contains("x.png") && Catch::Contains("no space left"));
+        CHECK_THAT(r.output, !Catch::Contains("wrote"));
+        CHECK(fs::is_empty(dir.str("out"))); // no EXR, no PNG, no temporary file
+    }
+    test::CliResult ok = test::run_mltedit("render " + kBox + " --resolution 16x16 --spp 2 -o " +
+                                           dir.str("out/x.exr"));
+    CHECK(ok.status == 0);
+    CHECK(fs::exists(dir.str("out/x.exr")));
+    CHECK(fs::exists(dir.str("out/x.png")));
+}
+
 TEST_CASE("missing mesh file is an error naming the including line", "[cli]") {
     test::TempDir dir;
     std::string scene = dir.str("mesh.pbrt");

@@ -126,12 +126,16 @@ int run_render(const RenderCli& c) {
     out.layers.push_back({"variance", img.variance});
     add_render_metadata(c, img, host, device, source, out);
     out.half = c.o.half;
-    write_exr(exr, out);
+    // The EXR and its preview appear together or not at all (OutputSet).
+    OutputSet outputs;
+    write_exr(exr, out, &outputs);
     std::string png = png_path_for(exr);
     if (difference)
-        write_png_diverging(png, img.mean, img.width, img.height, diverging_scale(img.mean));
+        write_png_diverging(png, img.mean, img.width, img.height, diverging_scale(img.mean),
+                            &outputs);
     else
-        write_png_srgb(png, img.mean, img.width, img.height);
+        write_png_srgb(png, img.mean, img.width, img.height, &outputs);
+    outputs.commit_all();
     if (!c.o.quiet) {
         double total =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

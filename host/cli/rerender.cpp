@@ -213,9 +213,12 @@ int run_rerender(const RerenderCli& c) {
             rerender(device, program, scene, src, rerender_options(c, method, n1, n2)), out);
     }
     out.half = o.half;
-    write_exr(e.exr, out);
+    // The EXR and its preview appear together or not at all (OutputSet).
+    OutputSet outputs;
+    write_exr(e.exr, out, &outputs);
     std::string png = png_path_for(e.exr);
-    write_png_srgb(png, out.layers[0].rgb, out.width, out.height);
+    write_png_srgb(png, out.layers[0].rgb, out.width, out.height, &outputs);
+    outputs.commit_all();
     if (!o.quiet) {
         double total =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
