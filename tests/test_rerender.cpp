@@ -177,6 +177,11 @@ TEST_CASE("rerender refuses bad input with clear messages", "[rerender][cli]") {
     r = test::run_mltedit(base + "--split 0:64 -o " + dir.str("o.exr"));
     CHECK(r.status != 0);
     CHECK_THAT(r.output, Catch::Contains("N1 = 0"));
+    // --spp 1 without --split: the default split is to blame, not a --split never given.
+    r = test::run_mltedit(base + "--spp 1 -o " + dir.str("o.exr"));
+    CHECK(r.status != 0);
+    CHECK_THAT(r.output, Catch::Contains("--spp 1 is too few for --method ours") &&
+                             !Catch::Contains("--split with"));
     // An unknown material in the edit.
     std::string bad = dir.str("bad.pbrt");
     std::ofstream(bad) << "MakeNamedMaterial \"Nope\" \"string type\" \"diffuse\"\n";

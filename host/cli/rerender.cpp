@@ -81,6 +81,12 @@ std::pair<double, double> split_of(const RerenderCli& c, const RerenderMethodInf
             throw std::runtime_error(
                 fmt::format("--split {} adds up to {}, but --spp is {}", c.split, n1 + n2, spp));
     }
+    if (method.needs_n1 && n1 <= 0 && c.split.empty())
+        throw std::runtime_error(fmt::format(
+            "--spp {} is too few for --method {}: the default split (half and half) leaves step "
+            "1 no samples, and step 2's importance needs its difference image; use --spp 2 or "
+            "more",
+            spp, method.name));
     if (method.needs_n1 && n1 <= 0)
         throw std::runtime_error(fmt::format("--split with N1 = 0 is refused for --method {}: "
                                              "step 2's importance needs the step-1 difference "
