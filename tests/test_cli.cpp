@@ -77,6 +77,20 @@ TEST_CASE("a preview that cannot be written fails the run and leaves neither fil
     CHECK(fs::exists(dir.str("out/x.png")));
 }
 
+TEST_CASE("a scene without a light source gets a warning", "[cli]") {
+    test::TempDir dir;
+    std::string scene = dir.str("dark.pbrt");
+    write_file(scene, "Film \"rgb\" \"integer xresolution\" [8] \"integer yresolution\" [8]\n"
+                      "WorldBegin\n  Shape \"sphere\"\n");
+    test::CliResult r = test::run_mltedit("render " + scene + " --spp 1 -o " + dir.str("d.exr"));
+    CHECK(r.status == 0);
+    CHECK_THAT(r.output, Catch::Contains("dark.pbrt: warning: the scene has no light source"));
+    test::CliResult lit =
+        test::run_mltedit("render " + kBox + " --resolution 8x8 --spp 1 -o " + dir.str("b.exr"));
+    CHECK(lit.status == 0);
+    CHECK_THAT(lit.output, !Catch::Contains("no light source"));
+}
+
 TEST_CASE("missing mesh file is an error naming the including line", "[cli]") {
     test::TempDir dir;
     std::string scene = dir.str("mesh.pbrt");

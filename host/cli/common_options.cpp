@@ -96,9 +96,20 @@ SceneDesc load_scene_verbose(const CommonOptions& o) {
     LoadOptions lo;
     lo.lenient = o.lenient;
     SceneDesc scene = load_scene(o.scene, lo);
-    if (!o.quiet)
+    if (!o.quiet) {
         for (const std::string& w : scene.warnings)
             fmt::print(stderr, "{}\n", w);
+        // A black image is the likely outcome; say why before the render rather than after.
+        bool emits = !scene.lights.empty();
+        for (const TriangleMeshDesc& m : scene.meshes)
+            emits = emits || m.area_light >= 0;
+        for (const SphereDesc& s : scene.spheres)
+            emits = emits || s.area_light >= 0;
+        if (!emits)
+            fmt::print(stderr, "{}: warning: the scene has no light source (no LightSource, and "
+                               "no shape with an AreaLightSource): its image is black\n",
+                       o.scene);
+    }
     return scene;
 }
 
