@@ -59,16 +59,23 @@ Shape "plymesh" "string filename" "terrain.ply"
 """
 
 
+def write_scene(out_dir, n=707):
+    """Writes OUT_DIR/terrain.ply (2 n^2 triangles) and OUT_DIR/scene.pbrt; returns the scene's
+    path."""
+    os.makedirs(out_dir, exist_ok=True)
+    write_ply(os.path.join(out_dir, "terrain.ply"), n)
+    path = os.path.join(out_dir, "scene.pbrt")
+    with open(path, "w") as f:
+        f.write(SCENE.format(tris=2 * n * n))
+    return path
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("out_dir")
     ap.add_argument("--grid", type=int, default=707, help="quads per side [707]")
     args = ap.parse_args()
-    os.makedirs(args.out_dir, exist_ok=True)
-    write_ply(os.path.join(args.out_dir, "terrain.ply"), args.grid)
-    with open(os.path.join(args.out_dir, "scene.pbrt"), "w") as f:
-        f.write(SCENE.format(tris=2 * args.grid * args.grid))
-    print(os.path.join(args.out_dir, "scene.pbrt"))
+    print(write_scene(args.out_dir, args.grid))
 
 
 if __name__ == "__main__":

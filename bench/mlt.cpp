@@ -48,14 +48,14 @@ double peak_rss_mib() {
 
 // The fields every line carries: where it ran and what was rendered.
 std::string context_fields(Device& device, const SceneInfo& info, const std::string& scene,
-                           const std::string& edit) {
+                           const std::string& edit, bool rr) {
     const char* pocl_threads = std::getenv("POCL_MAX_PTHREAD_COUNT");
     return fmt::format("scene={} edit={} device=\"{}\" compute_units={} host_threads={} "
-                       "pocl_max_threads={} resolution={}x{} maxdepth={} dims={}",
+                       "pocl_max_threads={} resolution={}x{} maxdepth={} dims={} rr={}",
                        scene, edit.empty() ? "none" : edit, device.description(),
                        device.entry().compute_units, std::thread::hardware_concurrency(),
                        pocl_threads ? pocl_threads : "default", info.width, info.height,
-                       info.max_depth, MLT_NUM_DIMS(info.max_depth));
+                       info.max_depth, MLT_NUM_DIMS_RR(info.max_depth, rr), rr ? "on" : "off");
 }
 
 std::string acceptance(const MltStats& s, int proposed) {
@@ -165,11 +165,10 @@ int main(int argc, char** argv) {
         HostScene host_s = prepare_scene(source, nullptr, ov);
         DeviceScene single = upload_scene(device, host_s);
         const SceneInfo& info = host_s.info;
-        const uint32_t dims =
-            MLT_NUM_DIMS(info.max_depth) + (mo.russian_roulette ? info.max_depth : 0u);
+        const uint32_t dims = MLT_NUM_DIMS_RR(info.max_depth, mo.russian_roulette);
         const double pixels = (double)info.width * info.height;
         const std::string ctx =
-            context_fields(device, info, scene_path, edit_path) + " rr=" + rr; // dims without
+            context_fields(device, info, scene_path, edit_path, mo.russian_roulette);
 
         // (a) Path tracing at the same spp: the reference paths/s.
         PathTraceOptions pt;

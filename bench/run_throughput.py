@@ -132,10 +132,7 @@ def measure(args, bins, device):
         b.run("coffee", [bins["pathtrace"], coffee, "--lenient", "--resolution", "200x250",
                          "--spp", args.spp, "--maxdepth", MAXDEPTH, "--repeat", 3, "--rr", "off"])
     with tempfile.TemporaryDirectory(prefix="mltedit-terrain-") as tmp:
-        gen_mesh.write_ply(os.path.join(tmp, "terrain.ply"), 707)
-        with open(os.path.join(tmp, "scene.pbrt"), "w") as f:
-            f.write(gen_mesh.SCENE.format(tris=2 * 707 * 707))
-        b.run("terrain (generated)", [bins["pathtrace"], os.path.join(tmp, "scene.pbrt")] +
+        b.run("terrain (generated)", [bins["pathtrace"], gen_mesh.write_scene(tmp)] +
               cornell + ["--repeat", 3, "--rr", "off"])
     for edit in CORNELL_EDITS:
         name = os.path.splitext(os.path.basename(edit))[0]

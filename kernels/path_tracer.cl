@@ -21,7 +21,7 @@ __kernel void render_pt(MLT_SCENE_KERNEL_ARGS, PtPass pass, __global float4* mea
         src.stored = 0;
         src.key = rng_key(MLT_RNG_PATH_TRACE, pass.seed, id, pass.sample_begin + k);
         float2 raster = (float2)(px + sample_dim(&src, 0u), py + sample_dim(&src, 1u));
-        PathResult pr = trace_path(&sc, &src, 0u, raster, pass.rr ? MLT_NUM_DIMS(info.max_depth) : 0u);
+        PathResult pr = trace_path(&sc, &src, 0u, raster, pass_rr_base(pass.rr, info.max_depth));
         float3 v = pr.c[0];
         rays += pr.rays;
         if (!(isfinite(v.x) && isfinite(v.y) && isfinite(v.z))) {

@@ -22,7 +22,7 @@ __kernel void render_rjn16(MLT_SCENE_KERNEL_ARGS, PtPass pass, __global float4* 
         src.stored = 0;
         src.key = rng_key(MLT_RNG_PATH_TRACE, pass.seed, id, pass.sample_begin + k);
         float2 raster = (float2)(px + sample_dim(&src, 0u), py + sample_dim(&src, 1u));
-        const uint rr_base = pass.rr ? MLT_NUM_DIMS(info.max_depth) : 0u;
+        const uint rr_base = pass_rr_base(pass.rr, info.max_depth);
         float3 h = trace_path(&sc_s, &src, 0u, raster, rr_base).c[0];
         float3 f = trace_path(&sc_t, &src, 0u, raster, rr_base).c[0];
         if (!(isfinite(h.x) && isfinite(h.y) && isfinite(h.z))) h = (float3)(0.0f);

@@ -108,7 +108,7 @@ void ChainRun::plan() {
         throw std::invalid_argument("--step-range S1:S2 needs 0 < S1 <= S2 < 1");
     const SceneInfo& info = scene.info;
     pixels = info.width * info.height;
-    dims = MLT_NUM_DIMS(info.max_depth) + (o.russian_roulette ? info.max_depth : 0u);
+    dims = MLT_NUM_DIMS_RR(info.max_depth, o.russian_roulette);
     K = o.batches;
     double total = o.spp * pixels;
     chains = o.chains > 0 ? o.chains : default_chain_count(total, K);

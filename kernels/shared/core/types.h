@@ -301,6 +301,9 @@ enum { MLT_STATS(MLT_STAT_ENUM_) MLT_STAT_COUNT };
 #define MLT_DIMS_CAMERA 2u
 #define MLT_DIMS_PER_BOUNCE 6u
 #define MLT_NUM_DIMS(max_depth) (MLT_DIMS_CAMERA + MLT_DIMS_PER_BOUNCE * (max_depth))
+// Russian roulette reads one more dimension per bounce, after all of those (path_sampler.h):
+// a chain's state with roulette has MLT_NUM_DIMS_RR(max_depth, 1) dimensions.
+#define MLT_NUM_DIMS_RR(max_depth, rr) (MLT_NUM_DIMS(max_depth) + ((rr) ? (max_depth) : 0u))
 
 // ------------------------------------------------------------------ NL-means covariance filter
 // Most entries per pixel kernels/nlmeans.cl filters in one launch (6 for a symmetric 3x3 Σ).

@@ -146,6 +146,11 @@ MLT_FN int path_roulette(const SampleSource* src, uint rr_dim, uint ns, PathStat
     return 1;
 }
 
+// rr_base of an independent-sample pass (PtPass.rr): the dimensions after the bounces' blocks.
+MLT_FN uint pass_rr_base(uint rr, uint max_depth) {
+    return rr ? MLT_NUM_DIMS(max_depth) : 0u;
+}
+
 // Traces the path of `src` with scene r's BSDF sampling from raster position `raster`. rr_base:
 // the first Russian-roulette dimension (MLT_NUM_DIMS(max_depth)), or 0 for none.
 MLT_FN PathResult trace_path(const SceneView* sc, const SampleSource* src, uint r, float2 raster,
