@@ -10,30 +10,45 @@
 
 using namespace mltedit;
 
-TEST_CASE("PSSMLT and path tracing converge to the same image", "[pssmlt]") {
-    SceneDesc box = test::cornell_box();
-    RenderedImage ref = test::render_desc(box, 1024, 11, test::small_box());
+namespace {
+
+// The convergence tests' chains: 128 mutations per pixel in 16 batches of 64 chains.
+MltOptions converging_options(uint32_t seed) {
     MltOptions o;
     o.spp = 128;
     o.batches = 16;
     o.chains = 1024;
     o.bootstrap = 100000;
-    o.seed = 5;
-    MltResult mlt = test::mlt_desc(box, nullptr, o, test::small_box());
-    REQUIRE(mlt.batches == 16);
+    o.seed = seed;
+    return o;
+}
+
+// The chain's film against the path-traced reference: no non-finite or clamped splat, every 8x8
+// block and the image mean (t-tests at alpha 0.01). Returns the block test's result.
+test::BlockTestResult check_matches_reference(const MltResult& mlt, const RenderedImage& ref) {
     CHECK(mlt.stats.counts[MLT_STAT_NONFINITE] == 0);
     CHECK(mlt.stats.counts[MLT_STAT_CLAMPED] == 0);
-    for (double b : mlt.b)
-        CHECK(b > 0);
-
     test::BlockTestResult blocks =
         test::block_t_test(mlt.film_a, ref.mean, ref.variance, 32, 32, 8, 0.01);
     INFO(blocks.first_failure);
-    CHECK(blocks.tested >= 40); // nearly all of the 16 blocks x 3 channels are lit in every batch
     CHECK(blocks.failures == 0);
     test::BlockTestResult mean = test::image_mean_t_test(mlt.film_a, ref.mean, ref.variance, 0.01);
     INFO(mean.first_failure);
     CHECK(mean.failures == 0);
+    return blocks;
+}
+
+} // namespace
+
+TEST_CASE("PSSMLT and path tracing converge to the same image", "[pssmlt]") {
+    SceneDesc box = test::cornell_box();
+    RenderedImage ref = test::render_desc(box, 1024, 11, test::small_box());
+    MltResult mlt = test::mlt_desc(box, nullptr, converging_options(5), test::small_box());
+    REQUIRE(mlt.batches == 16);
+    for (double b : mlt.b)
+        CHECK(b > 0);
+    test::BlockTestResult blocks = check_matches_reference(mlt, ref);
+    CHECK(blocks.tested >= 40); // nearly all of the 16 blocks x 3 channels are lit in every batch
 
     // The acceptance rates are plausible: large steps are accepted less often than small ones.
     double large = mlt.stats.acceptance(MLT_STAT_LARGE_PROPOSED);
@@ -49,25 +64,12 @@ TEST_CASE("PSSMLT with Russian roulette converges to path tracing without", "[ps
     SceneOverrides ov = test::small_box();
     ov.max_depth = 6; // deep enough for roulette to end paths
     RenderedImage ref = test::render_desc(box, 1024, 12, ov, false);
-    MltOptions o;
-    o.spp = 128;
-    o.batches = 16;
-    o.chains = 1024;
-    o.bootstrap = 100000;
-    o.seed = 6;
+    MltOptions o = converging_options(6);
     o.russian_roulette = true;
     MltResult mlt = test::mlt_desc(box, nullptr, o, ov);
-    CHECK(mlt.stats.counts[MLT_STAT_NONFINITE] == 0);
-    CHECK(mlt.stats.counts[MLT_STAT_CLAMPED] == 0);
-    test::BlockTestResult blocks =
-        test::block_t_test(mlt.film_a, ref.mean, ref.variance, 32, 32, 8, 0.01);
-    INFO(blocks.first_failure);
-    CHECK(blocks.failures == 0);
-    test::BlockTestResult mean = test::image_mean_t_test(mlt.film_a, ref.mean, ref.variance, 0.01);
-    INFO(mean.first_failure);
-    CHECK(mean.failures == 0);
+    check_matches_reference(mlt, ref);
     // Roulette did end paths: fewer rays per mutation than path tracing without it.
-    const double rays_chain = (double)mlt.stats.counts[MLT_STAT_RAYS] / (128.0 * 32 * 32);
+    const double rays_chain = (double)mlt.stats.counts[MLT_STAT_RAYS] / (o.spp * 32 * 32);
     const double rays_pt = (double)ref.rays / ref.paths;
     INFO("rays per path: chain " << rays_chain << ", PT without roulette " << rays_pt);
     CHECK(rays_chain < rays_pt);
@@ -80,13 +82,7 @@ TEST_CASE("the image-mean test rejects a PSSMLT image that is off by 25 percent"
     // batch-means variance, as it must be.
     SceneDesc box = test::cornell_box();
     RenderedImage ref = test::render_desc(box, 1024, 12, test::small_box());
-    MltOptions o;
-    o.spp = 128;
-    o.batches = 16;
-    o.chains = 1024;
-    o.bootstrap = 100000;
-    o.seed = 6;
-    MltResult mlt = test::mlt_desc(box, nullptr, o, test::small_box());
+    MltResult mlt = test::mlt_desc(box, nullptr, converging_options(6), test::small_box());
     for (auto& batch : mlt.film_a)
         for (float& v : batch)
             v *= 1.25f;
