@@ -2,6 +2,11 @@
 //
 // The temporary file "path.tmp-<pid>" sits in the target's own folder (a rename within one file
 // system is atomic). Until commit() succeeds the destructor removes it again.
+//
+// A destructor does not run when the process is killed, so every live temporary file is also
+// registered with a handler for SIGINT, SIGTERM and SIGHUP (installed by the first AtomicFile).
+// The handler unlinks them, then lets the signal end the process as it would have (exit status
+// 128 + signal in a shell), so Ctrl-C during an output write leaves nothing behind (issue 13).
 #pragma once
 
 #include <memory>
@@ -25,6 +30,7 @@ class AtomicFile {
   private:
     std::string path_, temp_;
     bool committed_ = false;
+    int slot_ = -1; // in the signal handler's registry (atomic_file.cpp); -1: not registered
 };
 
 // Files that must appear together or not at all (an EXR and its PNG preview): each is written
@@ -36,10 +42,10 @@ class OutputSet {
         files_.push_back(std::make_unique<AtomicFile>(path));
         return *files_.back();
     }
-    void commit_all() {
-        for (auto& f : files_)
-            f->commit();
-    }
+    // MLTEDIT_FAULT_COMMIT_DELAY_MS=N (for tests) pauses N ms before the renames, with every
+    // temporary file written, after printing "fault: pausing before commit" on stderr: a window in
+    // which a test sends a signal.
+    void commit_all();
 
   private:
     std::vector<std::unique_ptr<AtomicFile>> files_;

@@ -5,8 +5,18 @@
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
+#include <csignal>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <thread>
+#include <vector>
+
+extern char** environ;
 
 using namespace mltedit;
 namespace fs = std::filesystem;
@@ -75,6 +85,65 @@ TEST_CASE("a preview that cannot be written fails the run and leaves neither fil
     CHECK(ok.status == 0);
     CHECK(fs::exists(dir.str("out/x.exr")));
     CHECK(fs::exists(dir.str("out/x.png")));
+}
+
+TEST_CASE("a signal during the output write leaves no file behind", "[cli]") {
+    // Issue 13: SIGINT while the EXR and PNG were being written left "x.exr.tmp-PID" behind.
+    // MLTEDIT_FAULT_COMMIT_DELAY_MS holds the run with both temporary files written; the test
+    // waits for that, sends the signal, and checks the signal ended the process. The child is
+    // spawned with default signal dispositions: a shell's background job would ignore SIGINT.
+    for (int sig : {SIGINT, SIGTERM}) {
+        INFO("signal " << sig);
+        test::TempDir dir;
+        fs::create_directories(dir.str("out"));
+        const std::string log = dir.str("log"), out = dir.str("out/x.exr");
+        std::vector<std::string> args = {MLTEDIT_BINARY, "render", kBox, "--resolution", "16x16",
+                                         "--spp", "2", "-o", out};
+        std::vector<char*> argv;
+        for (std::string& a : args)
+            argv.push_back(a.data());
+        argv.push_back(nullptr);
+        std::vector<std::string> env_strings = {"MLTEDIT_FAULT_COMMIT_DELAY_MS=60000"};
+        for (char** e = environ; *e; ++e)
+            env_strings.push_back(*e);
+        std::vector<char*> envp;
+        for (std::string& e : env_strings)
+            envp.push_back(e.data());
+        envp.push_back(nullptr);
+        posix_spawn_file_actions_t files;
+        posix_spawn_file_actions_init(&files);
+        posix_spawn_file_actions_addopen(&files, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        posix_spawn_file_actions_adddup2(&files, 1, 2);
+        posix_spawnattr_t attr;
+        posix_spawnattr_init(&attr);
+        sigset_t all;
+        sigfillset(&all);
+        posix_spawnattr_setsigdefault(&attr, &all);
+        posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
+        pid_t pid = -1;
+        REQUIRE(posix_spawn(&pid, argv[0], &files, &attr, argv.data(), envp.data()) == 0);
+        posix_spawn_file_actions_destroy(&files);
+        posix_spawnattr_destroy(&attr);
+        auto logged = [&] {
+            std::ifstream in(log);
+            return std::string((std::istreambuf_iterator<char>(in)), {});
+        };
+        for (int i = 0; i < 2400 && logged().find("pausing before commit") == std::string::npos;
+             ++i)
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        int temporaries = 0;
+        for (const auto& e : fs::directory_iterator(dir.str("out")))
+            temporaries += e.path().string().find(".tmp-") != std::string::npos;
+        ::kill(pid, sig);
+        int status = 0;
+        REQUIRE(::waitpid(pid, &status, 0) == pid);
+        INFO(logged());
+        CHECK(temporaries == 2); // the EXR and the PNG were both written to their temporaries
+        CHECK(WIFSIGNALED(status));
+        CHECK(WTERMSIG(status) == sig); // a shell reports 128 + sig, as for any interrupted tool
+        CHECK_THAT(logged(), Catch::Contains("interrupted; no output written"));
+        CHECK(fs::is_empty(dir.str("out")));
+    }
 }
 
 TEST_CASE("a scene without a light source gets a warning", "[cli]") {

@@ -191,6 +191,46 @@ TEST_CASE("rerender refuses bad input with clear messages", "[rerender][cli]") {
     CHECK_FALSE(std::filesystem::exists(dir.str("o.exr")));
 }
 
+TEST_CASE("a corrupt cached source render is rendered again with a warning", "[rerender][cli]") {
+    // Issue 13: a truncated entry in the source cache made every later rerender fail until it was
+    // deleted by hand. The odd resolution gives this test its own cache entry.
+    test::TempDir dir;
+    std::string cmd = "rerender " + kBox + " --edit " + kEdits +
+                      "tallbox-gold.pbrt --resolution 14x10 --source-spp 8 --spp 8 --chains 64 " +
+                      "--bootstrap 2000 -o ";
+    test::CliResult first = test::run_mltedit(cmd + dir.str("a.exr"));
+    INFO(first.output);
+    REQUIRE(first.status == 0);
+    const std::string marker = "(cached as ";
+    const size_t at = first.output.find(marker);
+    std::string cached;
+    if (at != std::string::npos) {
+        const size_t start = at + marker.size();
+        cached = first.output.substr(start, first.output.find(')', start) - start);
+    } else { // an earlier run of the suite left it: its name is printed on reuse
+        const std::string reuse = "reusing the cached render ";
+        const size_t r = first.output.find(reuse);
+        REQUIRE(r != std::string::npos);
+        const size_t start = r + reuse.size();
+        cached = first.output.substr(start, first.output.find('\n', start) - start);
+    }
+    REQUIRE(std::filesystem::exists(cached));
+    const auto size = std::filesystem::file_size(cached);
+    std::filesystem::resize_file(cached, size / 2);
+    test::CliResult second = test::run_mltedit(cmd + dir.str("b.exr"));
+    INFO(second.output);
+    REQUIRE(second.status == 0);
+    CHECK_THAT(second.output, Catch::Contains("warning: the cached source render is unusable") &&
+                                  Catch::Contains("rendering it again"));
+    CHECK(std::filesystem::file_size(cached) == size); // replaced by a whole render
+    // The same seed renders the same source, so the re-render is bit-identical to the first.
+    CHECK(read_exr(dir.str("a.exr")).find_layer("")->rgb ==
+          read_exr(dir.str("b.exr")).find_layer("")->rgb);
+    test::CliResult third = test::run_mltedit(cmd + dir.str("c.exr"));
+    CHECK(third.status == 0);
+    CHECK_THAT(third.output, !Catch::Contains("unusable"));
+}
+
 TEST_CASE("rerender runs every method end to end and N2 = 0 gives CV alone", "[rerender][cli]") {
     test::TempDir dir;
     std::string gold = kEdits + "tallbox-gold.pbrt";

@@ -107,9 +107,21 @@ SourceImage obtain_source_image(Device& device, const cl::Program& program, cons
             fmt::print(stderr, "source: path tracing S at {} spp (cached as {})\n", r.spp, path);
         return render_and_cache(device, program, s_host, r, hash, path);
     }
-    if (!r.quiet) fmt::print(stderr, "source: reusing the cached render {}\n", path);
-    // A cached render is read back and checked like a --source file, as before.
-    return read_and_check(path, w, h, hash, r);
+    // A cached render is read back and checked like a --source file. One that cannot be read
+    // (truncated, overwritten, NaN pixels, another scene's hash) is the cache's fault, not the
+    // user's: it is rendered again and replaced, with a warning, instead of failing every rerender
+    // until someone deletes it by hand (issue 13).
+    try {
+        SourceImage src = read_and_check(path, w, h, hash, r);
+        if (!r.quiet) fmt::print(stderr, "source: reusing the cached render {}\n", path);
+        return src;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "warning: the cached source render is unusable ({}); rendering it again\n",
+                   e.what());
+    }
+    if (!r.quiet)
+        fmt::print(stderr, "source: path tracing S at {} spp (cached as {})\n", r.spp, path);
+    return render_and_cache(device, program, s_host, r, hash, path);
 }
 
 } // namespace mltedit
