@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <fcntl.h>
 #include <filesystem>
@@ -146,6 +147,25 @@ TEST_CASE("a signal during the output write leaves no file behind", "[cli]") {
     }
 }
 
+TEST_CASE("numeric options out of range say the range in a line", "[cli]") {
+    // Issue 13: the --spp bound printed DBL_MAX, a 309-digit number.
+    test::TempDir dir;
+    for (const std::string bad : {"--spp 1e400", "--spp 99999999999999999999", "--spp 0",
+                                  "--chains -4 --integrator pssmlt", "--maxdepth 2.5"}) {
+        INFO(bad);
+        test::CliResult r = test::run_mltedit("render " + kBox + " --resolution 8x8 " + bad +
+                                              " -o " + dir.str("x.exr"));
+        INFO(r.output);
+        CHECK(r.status != 0);
+        CHECK_THAT(r.output, Catch::Contains("expected a whole number from"));
+        CHECK(r.output.size() < 300);
+    }
+    test::CliResult r = test::run_mltedit("diff " + kBox + " " + kBox + " --region-threshold nan");
+    CHECK(r.status != 0);
+    CHECK_THAT(r.output, Catch::Contains("expected a finite number above 0, got 'nan'"));
+    CHECK(fs::is_empty(dir.path()));
+}
+
 TEST_CASE("a scene without a light source gets a warning", "[cli]") {
     test::TempDir dir;
     std::string scene = dir.str("dark.pbrt");
@@ -231,6 +251,19 @@ TEST_CASE("diff reports zero error for an image against itself and a positive on
     // smaller than the raw RMSE.
     CHECK_THAT(other.output, Catch::Contains("RMSE with the reference's noise removed"));
     CHECK_THAT(other.output, Catch::Contains("reference noise"));
+    // Issue 13: a NaN pixel gave "noise-removed RMSE 0" and exit 0. Now it names file and pixel.
+    Image nan_image = read_exr(dir.str("s1.exr"));
+    nan_image.layers[0].rgb[3 * (16 * 2 + 5) + 1] = std::nanf("");
+    write_exr(dir.str("nan.exr"), nan_image);
+    for (const std::string& args : {dir.str("nan.exr") + " " + dir.str("s2.exr"),
+                                    dir.str("s2.exr") + " " + dir.str("nan.exr")}) {
+        test::CliResult nan = test::run_mltedit("diff " + args);
+        INFO(nan.output);
+        CHECK(nan.status != 0);
+        CHECK_THAT(nan.output, Catch::Contains("nan.exr: the image has 1 NaN or infinite value "
+                                               "(the first at pixel (5, 2))"));
+        CHECK_THAT(nan.output, !Catch::Contains("RMSE"));
+    }
 }
 
 TEST_CASE("edits: a difference render, and bad edit files are refused clearly", "[cli][edit]") {

@@ -2,10 +2,42 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <regex>
 
 namespace mltedit::cli {
+
+CLI::Validator whole_number(long long lo, long long hi) {
+    const std::string range = fmt::format("a whole number from {} to {}", lo, hi);
+    return CLI::Validator(
+        [lo, hi, range](std::string& text) -> std::string {
+            errno = 0;
+            char* end = nullptr;
+            const long long v = std::strtoll(text.c_str(), &end, 10);
+            if (text.empty() || *end != '\0' || errno == ERANGE || v < lo || v > hi)
+                return fmt::format("expected {}, got '{}'", range, text);
+            return "";
+        },
+        range);
+}
+
+CLI::Validator finite_number(bool zero_allowed) {
+    const std::string range = zero_allowed ? "a finite number of 0 or more" : "a finite number above 0";
+    return CLI::Validator(
+        [zero_allowed, range](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0 ||
+                (v == 0 && !zero_allowed))
+                return fmt::format("expected {}, got '{}'", range, text);
+            return "";
+        },
+        range);
+}
 
 void add_common_options(CLI::App& sub, CommonOptions& o) {
     sub.add_option("scene", o.scene, "pbrt-v4 scene file")->required()->check(CLI::ExistingFile);
@@ -13,7 +45,7 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
                    "Output OpenEXR file (default: the scene's Film filename, else mltedit.exr); "
                    "an sRGB PNG preview is written beside it");
     sub.add_option("--spp", o.spp, "Samples per pixel (default: the scene's pixelsamples)")
-        ->check(CLI::PositiveNumber);
+        ->check(whole_number(1, std::numeric_limits<int>::max()));
     sub.add_option("--seed", o.seed, "Random seed (same seed, device and options: same bits)");
     sub.add_option("--device", o.device,
                    "OpenCL device: index or name substring from `mltedit devices` "
@@ -21,7 +53,7 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
     sub.add_option("--resolution", o.resolution, "Image size WxH (default: the scene's Film)");
     sub.add_option("--maxdepth", o.max_depth,
                    "Maximum number of scattering events (default: the scene's Integrator maxdepth)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(whole_number(0, std::numeric_limits<int>::max()));
     sub.add_option("--rr", o.rr,
                    "Russian roulette: auto (on for path tracing from scratch, the source image "
                    "and rjn16; off for the Metropolis chains), on, or off")
@@ -38,13 +70,13 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
 void add_mlt_options(CLI::App& sub, MltOptions& o) {
     sub.add_option("--chains", o.chains,
                    "Markov chains, all batches together (default: 16384, fewer for tiny jobs)")
-        ->check(CLI::PositiveNumber);
+        ->check(whole_number(1, std::numeric_limits<int>::max()));
     sub.add_option("--batches", o.batches,
                    "Independent batches of chains, for the variance estimate (default 8)")
         ->check(CLI::Range(2, 1024));
     sub.add_option("--bootstrap", o.bootstrap,
                    "Bootstrap samples, all batches (default: 100000 or 4 per pixel, the larger)")
-        ->check(CLI::PositiveNumber);
+        ->check(whole_number(1, std::numeric_limits<int>::max()));
     sub.add_option("--burnin", o.burnin,
                    "Mutations per chain run before the first splat (default 0)");
     sub.add_option_function<std::string>(

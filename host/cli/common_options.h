@@ -13,6 +13,12 @@
 
 namespace mltedit::cli {
 
+// Validators whose messages a user can read (CLI11's PositiveNumber prints DBL_MAX, 309 digits,
+// as its bound): a whole number in [lo, hi], and a finite number above 0 (or, zero_allowed, of
+// 0 or more).
+CLI::Validator whole_number(long long lo, long long hi);
+CLI::Validator finite_number(bool zero_allowed);
+
 struct CommonOptions {
     std::string scene;
     std::string output; // "" = the scene's Film filename, else mltedit.exr

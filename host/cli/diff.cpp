@@ -7,6 +7,7 @@
 // marks (host/render/image_stats.h, edited_region; threshold `--region-threshold`).
 // Exit status 0; 1 if the images cannot be compared.
 #include "host/cli/commands.h"
+#include "host/cli/common_options.h"
 #include "host/render/image_stats.h"
 #include "meshio/image_io.h"
 
@@ -90,7 +91,7 @@ Command add_diff_command(CLI::App& app) {
         ->check(CLI::ExistingFile);
     sub->add_option("--region-threshold", c->threshold,
                     "Edited region: Y(|D|) above this fraction of the reference's luminance (0.05)")
-        ->check(CLI::PositiveNumber);
+        ->check(finite_number(false));
     return [c] { return run_diff(*c); };
 }
 

@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <limits>
 #include <regex>
 
 namespace mltedit::cli {
@@ -40,7 +41,7 @@ void add_rerender_options(CLI::App& sub, RerenderCli& c) {
                    "--source-spp and cache it")
         ->check(CLI::ExistingFile);
     sub.add_option("--source-spp", c.source_spp, "Samples per pixel of the source render (4096)")
-        ->check(CLI::PositiveNumber);
+        ->check(whole_number(1, std::numeric_limits<int>::max()));
     sub.add_flag("--force-source", c.force_source,
                  "Use a --source of unknown or different origin (a source without a variance "
                  "layer then counts as exact)");
@@ -59,11 +60,11 @@ void add_rerender_options(CLI::App& sub, RerenderCli& c) {
         ->check(CLI::Range(0, 16));
     sub.add_option("--nlm-patch", c.nlm.patch_radius, "NL-means patch radius (1: 3x3)")
         ->check(CLI::Range(0, 8));
-    sub.add_option("--nlm-k", c.nlm.k, "NL-means k (0.45)")->check(CLI::PositiveNumber);
+    sub.add_option("--nlm-k", c.nlm.k, "NL-means k (0.45)")->check(finite_number(false));
     sub.add_option("--importance-noise", c.importance_noise,
                    "Ours: step 2's pixel factor adds K x the source's standard error to Y|D~| "
                    "(default 0.25)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(finite_number(true));
 }
 
 // N1 and N2 from --split and --spp (default 256, half and half), checked against the method.

@@ -16,6 +16,20 @@ const std::vector<float>& main_layer(const Image& image, const std::string& name
     throw std::runtime_error(fmt::format("{}: no R,G,B channels", name));
 }
 
+// A NaN or an infinity would turn every figure into NaN, or (through fmax) an RMSE of 0 that
+// reads as a perfect match (issue 13), so such an image cannot be compared.
+static void require_finite(const std::vector<float>& rgb, int width, const std::string& name,
+                           const char* what) {
+    size_t bad = 0, first = 0;
+    for (size_t i = 0; i < rgb.size(); ++i)
+        if (!std::isfinite(rgb[i]) && bad++ == 0) first = i / 3;
+    if (bad)
+        throw std::runtime_error(fmt::format(
+            "{}: {} has {} NaN or infinite value{} (the first at pixel ({}, {})); it cannot be "
+            "compared",
+            name, what, bad, bad == 1 ? "" : "s", first % size_t(width), first / size_t(width)));
+}
+
 ImageDiff diff_images(const Image& a, const Image& b, const std::string& name_a,
                       const std::string& name_b, const std::vector<uint8_t>* mask) {
     if (a.width != b.width || a.height != b.height)
@@ -23,6 +37,10 @@ ImageDiff diff_images(const Image& a, const Image& b, const std::string& name_a,
                                              a.height, name_b, b.width, b.height));
     const std::vector<float>& pa = main_layer(a, name_a);
     const std::vector<float>& pb = main_layer(b, name_b);
+    require_finite(pa, a.width, name_a, "the image");
+    require_finite(pb, b.width, name_b, "the image");
+    if (const ImageLayer* v = b.find_layer("variance"))
+        require_finite(v->rgb, b.width, name_b, "the variance layer");
     ImageDiff d;
     const size_t all = pa.size() / 3;
     if (mask && mask->size() != all)

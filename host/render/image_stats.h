@@ -22,7 +22,8 @@ struct ImageDiff {
 
 // The main ("") layer of a against that of b, over every pixel or, with `mask` (one byte per
 // pixel), over the pixels whose byte is non-zero. Throws std::runtime_error naming both files if a
-// layer is missing or the sizes differ.
+// layer is missing or the sizes differ, and naming the file and the first pixel if either image
+// or b's variance layer holds a NaN or an infinity.
 ImageDiff diff_images(const Image& a, const Image& b, const std::string& name_a,
                       const std::string& name_b, const std::vector<uint8_t>* mask = nullptr);
 
