@@ -2,8 +2,11 @@
 // world-space copies of the object's shapes when the world ends.
 #include "meshio/parser.h"
 
+#include "meshio/host_memory.h"
+
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace mltedit {
@@ -37,7 +40,37 @@ void SceneParser::object_instance(const Token& word, Lexer& lexer) {
     instances_.push_back(InstanceUse{name.text, word.loc, name.loc, state_.ctm});
 }
 
+// Counted before any copy is made: the copies are what exhausts memory. Triangles are indexed by
+// 32-bit integers on the device, and each costs kHostBytesPerTriangle on the host until upload.
+void SceneParser::check_instanced_size() const {
+    unsigned long long triangles = 0;
+    for (const TriangleMeshDesc& mesh : scene_.meshes)
+        triangles += mesh.indices.size() / 3;
+    const unsigned long long memory = physical_memory_bytes();
+    const unsigned long long by_memory = memory ? memory / kHostBytesPerTriangle : ~0ull;
+    const unsigned long long limit = std::min<unsigned long long>((1ull << 31) - 1, by_memory);
+    for (const InstanceUse& use : instances_) {
+        auto found = objects_.find(use.name);
+        if (found == objects_.end()) continue; // reported by flatten_instances
+        for (const TriangleMeshDesc& mesh : found->second.meshes)
+            triangles += mesh.indices.size() / 3;
+        if (triangles <= limit) continue;
+        throw SceneError(
+            use.loc,
+            limit == by_memory
+                ? fmt::format("the scene reaches {} triangles at this ObjectInstance, which needs "
+                              "about {} of memory to build ({} bytes a triangle); this machine "
+                              "has {}",
+                              triangles, format_gib(triangles * kHostBytesPerTriangle),
+                              kHostBytesPerTriangle, format_gib(memory))
+                : fmt::format("the scene reaches {} triangles at this ObjectInstance; mltedit "
+                              "renders at most {}",
+                              triangles, limit));
+    }
+}
+
 void SceneParser::flatten_instances() {
+    check_instanced_size();
     for (const InstanceUse& use : instances_) {
         auto found = objects_.find(use.name);
         if (found == objects_.end()) {

@@ -91,6 +91,7 @@ class SceneParser {
     void object_begin(const Token& word, Lexer& lexer);
     void object_instance(const Token& word, Lexer& lexer);
     void flatten_instances(); // at finish(): every ObjectInstance becomes world-space shapes
+    void check_instanced_size() const; // before flatten_instances: SceneError if too large
 
     // shapes.cpp
     void shape(const Token& word, Lexer& lexer, const std::string& base_dir);

@@ -166,6 +166,26 @@ TEST_CASE("numeric options out of range say the range in a line", "[cli]") {
     CHECK(fs::is_empty(dir.path()));
 }
 
+TEST_CASE("an image too large fails at once and says what it needs", "[cli]") {
+    // Issue 13: --resolution 99999x99999 gave "clCreateBuffer failed: CL_INVALID_BUFFER_SIZE".
+    test::TempDir dir;
+    test::CliResult r = test::run_mltedit("render " + kBox + " --resolution 99999x99999 -o " +
+                                          dir.str("x.exr"));
+    CHECK(r.status != 0);
+    CHECK_THAT(r.output, Catch::Contains("the image of 99999x99999 has 9999800001 pixels; mltedit "
+                                         "renders at most 715827882"));
+    // 1024 batch films of 4000x4000 need 366 GiB in one buffer: more than any device allows.
+    r = test::run_mltedit("render " + kBox + " --integrator pssmlt --resolution 4000x4000 "
+                          "--batches 1024 --spp 1 -o " + dir.str("x.exr"));
+    INFO(r.output);
+    CHECK(r.status != 0);
+    CHECK_THAT(r.output, Catch::Contains("16384 Markov chains in 1024 batches on a 4000x4000 image "
+                                         "needs 732.8 GiB of device memory (366.2 GiB for the "
+                                         "batch films, the largest buffer)"));
+    CHECK_THAT(r.output, Catch::Contains("per buffer") && Catch::Contains("in all"));
+    CHECK(fs::is_empty(dir.path()));
+}
+
 TEST_CASE("a scene without a light source gets a warning", "[cli]") {
     test::TempDir dir;
     std::string scene = dir.str("dark.pbrt");

@@ -287,3 +287,40 @@ TEST_CASE("spot light: position, axis, cone cosines, power", "[parser][lights]")
     CHECK(p.lights[0].L.y == Approx(8 / (4 * M_PI)).epsilon(1e-6));
     CHECK(p.warnings.empty());
 }
+
+TEST_CASE("instancing past the memory or index limit is refused before any copy is made",
+          "[parser][instances]") {
+    // Issue 13: 10^8 instanced triangles grew memory at 400 MB/s to a bare std::bad_alloc. Here a
+    // 20 000-triangle object is instanced 120 000 times: 2.4e9 triangles, past 2^31 on any machine
+    // and past this one's memory at 256 bytes a triangle. The count comes first, so the refusal is
+    // quick and takes no memory.
+    const int grid = 100; // 2 * 100 * 100 triangles
+    std::string mesh = "ObjectBegin \"big\"\nShape \"trianglemesh\" \"point3 P\" [";
+    for (int y = 0; y <= grid; ++y)
+        for (int x = 0; x <= grid; ++x)
+            mesh += " " + std::to_string(x) + " " + std::to_string(y) + " 0";
+    mesh += " ] \"integer indices\" [";
+    for (int y = 0; y < grid; ++y)
+        for (int x = 0; x < grid; ++x) {
+            const int v = y * (grid + 1) + x;
+            for (int i : {v, v + 1, v + grid + 1, v + 1, v + grid + 2, v + grid + 1})
+                mesh += " " + std::to_string(i);
+        }
+    mesh += " ]\nObjectEnd\n";
+    std::string text = mesh;
+    for (int i = 0; i < 120000; ++i)
+        text += "ObjectInstance \"big\"\n";
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+        load_text(world(text));
+        FAIL("expected a SceneError");
+    } catch (const mltedit::SceneError& e) {
+        const std::string what = e.what();
+        INFO(what);
+        CHECK_THAT(what, Catch::StartsWith("test.pbrt:"));
+        CHECK_THAT(what, Catch::Contains("triangles at this ObjectInstance"));
+        CHECK_THAT(what, Catch::Contains("of memory to build") ||
+                             Catch::Contains("mltedit renders at most 2147483647"));
+    }
+    CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 30);
+}

@@ -100,6 +100,7 @@ std::vector<DeviceEntry> list_devices() {
             e.is_cpu = (d.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_CPU) != 0;
             e.compute_units = d.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>();
             e.global_mem = d.getInfo<CL_DEVICE_GLOBAL_MEM_SIZE>();
+            e.max_alloc = d.getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>();
             std::string ext = d.getInfo<CL_DEVICE_EXTENSIONS>();
             e.has_int64_atomics = ext.find("cl_khr_int64_base_atomics") != std::string::npos;
             out.push_back(e);

@@ -29,6 +29,7 @@ struct DeviceEntry {
     bool is_cpu = false;
     unsigned compute_units = 0;
     unsigned long long global_mem = 0;
+    unsigned long long max_alloc = 0; // CL_DEVICE_MAX_MEM_ALLOC_SIZE: the largest one buffer
     bool has_int64_atomics = false;
 };
 

@@ -1,6 +1,7 @@
 #include "host/render/path_tracer.h"
 
 #include "host/render/estimators.h"
+#include "host/cl/device_memory.h"
 #include "host/cl/kernel_program.h"
 #include "host/util/progress.h"
 
@@ -40,7 +41,12 @@ struct PtBuffers {
     cl::Buffer mean, m2, nonfinite, ray_count;
 };
 
-PtBuffers allocate_pt(Device& device, size_t pixels) {
+PtBuffers allocate_pt(Device& device, size_t pixels, const SceneInfo& info) {
+    check_device_memory(device,
+                        fmt::format("path tracing a {}x{} image", info.width, info.height),
+                        {{"the mean film", pixels * 4 * sizeof(float)},
+                         {"the second-moment film", pixels * 4 * sizeof(float)},
+                         {"the per-pixel counters", 2 * pixels * sizeof(uint32_t)}});
     const cl::Context& ctx = device.context();
     PtBuffers b{cl::Buffer(ctx, CL_MEM_READ_WRITE, pixels * 4 * sizeof(float)),
                 cl::Buffer(ctx, CL_MEM_READ_WRITE, pixels * 4 * sizeof(float)),
@@ -91,7 +97,7 @@ RenderedImage render_path_traced(Device& device, const cl::Program& program,
     img.height = (int)scene.info.height;
     img.spp = options.spp;
 
-    PtBuffers b = allocate_pt(device, pixels);
+    PtBuffers b = allocate_pt(device, pixels, scene.info);
     cl::Kernel k(program, "render_pt");
     KernelArgs args(k);
     args.scene(scene);

@@ -1,7 +1,8 @@
 #include "host/render/pssmlt.h"
 
-#include "host/render/estimators.h"
+#include "host/cl/device_memory.h"
 #include "host/cl/kernel_program.h"
+#include "host/render/estimators.h"
 #include "host/render/path_tracer.h"
 #include "host/util/progress.h"
 #include "kernels/shared/core/rng.h"
@@ -163,6 +164,24 @@ void ChainRun::fill_params() {
 }
 
 void ChainRun::allocate() {
+    const size_t film_len = (size_t)K * pixels * 3;
+    const size_t film_s_len = o.large_step_mis && o.p_large > 0 ? film_len * (pair ? 2 : 1) : 1;
+    const size_t moments_len = o.per_sample ? (size_t)K * pixels * MLT_MOMENTS_PER_PIXEL : 1;
+    const size_t u_len = (size_t)chains * dims;
+    const size_t film_bytes = film_len * sizeof(cl_long);
+    check_device_memory(
+        device,
+        fmt::format("{} Markov chains in {} batches on a {}x{} image", chains, K,
+                    scene.info.width, scene.info.height),
+        {{"the batch films", film_bytes},
+         {"the second film of the pair", pair ? film_bytes : 0},
+         {"the large-step sensitivity film", film_s_len * sizeof(cl_long)},
+         {"the per-sample moments", moments_len * sizeof(cl_long)},
+         {"the primary samples", 2 * u_len * sizeof(float)},
+         {"the chain states", (size_t)chains * sizeof(ChainState)},
+         {"the bootstrap pool", (size_t)K * boot * sizeof(float)},
+         {"the importance and visits", pixels * (sizeof(float) + sizeof(uint32_t))}},
+        "a smaller --resolution, fewer --batches (each has its films)");
     size_t bytes = 0, state_bytes = 0;
     buf.importance = device_buffer<float>(device, pixels, bytes);
     std::vector<float> imp = o.importance.empty() ? std::vector<float>(pixels, 1.0f) : o.importance;
@@ -170,17 +189,14 @@ void ChainRun::allocate() {
                                       imp.data());
     buf.targets = device_buffer<float>(device, (size_t)K * boot, bytes);
     buf.start = device_buffer<uint32_t>(device, chains, state_bytes);
-    buf.u_cur = device_buffer<float>(device, (size_t)chains * dims, state_bytes);
-    buf.u_prop = device_buffer<float>(device, (size_t)chains * dims, state_bytes);
+    buf.u_cur = device_buffer<float>(device, u_len, state_bytes);
+    buf.u_prop = device_buffer<float>(device, u_len, state_bytes);
     buf.states = device_buffer<ChainState>(device, chains, state_bytes);
     buf.stats = device_buffer<uint32_t>(device, (size_t)chains * MLT_STAT_COUNT, state_bytes);
-    size_t film_len = (size_t)K * pixels * 3;
     buf.film_a = device_buffer<cl_long>(device, film_len, bytes);
     buf.film_b = device_buffer<cl_long>(device, pair ? film_len : 1, bytes);
-    buf.film_s = device_buffer<cl_long>(
-        device, o.large_step_mis && o.p_large > 0 ? film_len * (pair ? 2 : 1) : 1, bytes);
+    buf.film_s = device_buffer<cl_long>(device, film_s_len, bytes);
     buf.visits = device_buffer<uint32_t>(device, pixels, bytes);
-    const size_t moments_len = o.per_sample ? (size_t)K * pixels * MLT_MOMENTS_PER_PIXEL : 1;
     buf.moments = device_buffer<cl_long>(device, moments_len, bytes);
     res.width = (int)scene.info.width;
     res.height = (int)scene.info.height;

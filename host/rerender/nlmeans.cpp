@@ -2,6 +2,7 @@
 // and its derivation are at the top of kernels/nlmeans.cl (ALGORITHM.md §5, "NL-means").
 #include "host/rerender/nlmeans.h"
 
+#include "host/cl/device_memory.h"
 #include "host/cl/kernel_args.h"
 #include "host/cl/kernel_program.h"
 
@@ -55,6 +56,12 @@ std::vector<float> nlmeans_filter(Device& device, const cl::Program& program,
                                   int width, int height, const NlmOptions& options) {
     NlmParams p = make_nlm_params(width, height, entries_per_pixel, options);
     check_sizes(guide_rgb, guide_var_rgb, entries, entries_per_pixel, width, height);
+    const size_t image_bytes = guide_rgb.size() * sizeof(float);
+    check_device_memory(device, fmt::format("the NL-means filter of a {}x{} image", width, height),
+                        {{"the guide", image_bytes},
+                         {"the guide's variance", image_bytes},
+                         {"the covariance entries", entries.size() * sizeof(float)},
+                         {"the filtered entries", entries.size() * sizeof(float)}});
     const cl::Context& ctx = device.context();
     auto input = [&](const std::vector<float>& v) {
         return cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(float),

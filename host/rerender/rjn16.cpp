@@ -1,7 +1,10 @@
 #include "host/rerender/rjn16.h"
 
+#include "host/cl/device_memory.h"
 #include "host/cl/kernel_program.h"
 #include "host/render/path_tracer.h"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 
@@ -48,6 +51,9 @@ Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
     if (spp <= 0) throw std::invalid_argument("RJN16 needs at least one sample per pixel");
     const size_t pixels = (size_t)scene.info.width * scene.info.height;
     const size_t bytes = pixels * 4 * sizeof(float);
+    check_device_memory(
+        device, fmt::format("RJN16 on a {}x{} image", scene.info.width, scene.info.height),
+        std::vector<BufferNeed>(kAccumulators, BufferNeed{"an accumulator film", bytes}));
     std::vector<cl::Buffer> acc;
     for (int i = 0; i < kAccumulators; ++i) {
         acc.emplace_back(device.context(), CL_MEM_READ_WRITE, bytes);

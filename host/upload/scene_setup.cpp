@@ -1,5 +1,6 @@
 #include "host/upload/scene_setup.h"
 
+#include "host/cl/device_memory.h"
 #include "kernels/shared/core/vecmath.h"
 #include "meshio/material_make.h"
 
@@ -36,6 +37,15 @@ void setup_camera(const CameraDesc& camera, int width, int height, SceneInfo& in
 HostScene prepare_scene(const SceneDesc& source, const SceneDesc* target,
                         const SceneOverrides& overrides) {
     HostScene host;
+    const long long width = overrides.width > 0 ? overrides.width : source.width;
+    const long long height = overrides.height > 0 ? overrides.height : source.height;
+    // The kernels index pixels with 32-bit integers (and the chains splat to pixel * 3): refused
+    // here, before the geometry is built, rather than wrapping around (issue 13).
+    constexpr long long kMaxPixels = (1ll << 31) / 3;
+    if (width * height > kMaxPixels)
+        throw std::runtime_error(fmt::format(
+            "{}: the image of {}x{} has {} pixels; mltedit renders at most {} (e.g. 26754x26754)",
+            source.path, width, height, width * height, kMaxPixels));
     if (source.meshes.empty() && source.spheres.empty())
         throw SceneError(
             SourceLoc{source.path, 0, 0},
@@ -61,9 +71,7 @@ HostScene prepare_scene(const SceneDesc& source, const SceneDesc* target,
 
     SceneInfo& info = host.info;
     info = SceneInfo{};
-    int width = overrides.width > 0 ? overrides.width : source.width;
-    int height = overrides.height > 0 ? overrides.height : source.height;
-    setup_camera(source.camera, width, height, info);
+    setup_camera(source.camera, (int)width, (int)height, info);
     info.max_depth = (uint)(overrides.max_depth >= 0 ? overrides.max_depth : source.max_depth);
     info.num_scenes = target ? 2u : 1u;
 
@@ -102,6 +110,13 @@ template <class T> cl::Buffer make_buffer(Device& device, const std::vector<T>& 
 DeviceScene upload_scene(Device& device, const HostScene& host) {
     DeviceScene d;
     d.info = host.info;
+    std::vector<BufferNeed> needs;
+#define MLT_NEED_(name, type, source)                                                              \
+    needs.push_back({"the scene's " #name, std::max<size_t>(host.source.size(), 1) * sizeof(type)});
+    MLT_SCENE_BUFFERS(MLT_NEED_)
+#undef MLT_NEED_
+    check_device_memory(device, fmt::format("the scene ({} primitives)", host.geometry.prims.size()),
+                        needs, "a smaller scene");
 #define MLT_UPLOAD_(name, type, source) d.name = make_buffer<type>(device, host.source, d.bytes);
     MLT_SCENE_BUFFERS(MLT_UPLOAD_)
 #undef MLT_UPLOAD_
