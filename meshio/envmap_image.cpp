@@ -16,7 +16,7 @@ std::shared_ptr<const EnvironmentMap> load_environment_map(const std::string& pa
     auto map = std::make_shared<EnvironmentMap>();
     map->path = path;
     std::string ext = lower_extension(path);
-    if (ext == ".exr" || ext == ".png" || ext == ".hdr") {
+    if (ext == ".exr" || ext == ".pfm" || ext == ".png" || ext == ".hdr") {
         // PNG maps are sRGB-encoded colour, as pbrt-v4 reads them.
         RgbFile file;
         read_rgb_file(path, where, "the environment map", ImageEncoding{}, file);
@@ -24,7 +24,7 @@ std::shared_ptr<const EnvironmentMap> load_environment_map(const std::string& pa
         map->rgb = std::move(file.rgb);
     } else {
         throw SceneError(where, "the environment map '" + path + "' has the extension '" + ext +
-                                    "' (supported: .exr, .png, .hdr)");
+                                    "' (supported: .exr, .pfm, .png, .hdr)");
     }
     if (map->width <= 0 || map->height <= 0)
         throw SceneError(where, "the environment map '" + path + "' has no pixels");

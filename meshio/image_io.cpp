@@ -2,6 +2,7 @@
 #include "meshio/image_io.h"
 
 #include "meshio/atomic_file.h"
+#include "meshio/pfm_io.h"
 
 #include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
@@ -11,9 +12,11 @@
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
 
-#include <optional>
+#include <fmt/format.h>
 
 #include <array>
+#include <cctype>
+#include <optional>
 #include <set>
 
 namespace mltedit {
@@ -100,15 +103,15 @@ Image read_exr(const std::string& path) {
         image.width = window.max.x - window.min.x + 1;
         image.height = window.max.y - window.min.y + 1;
 
-        // Layer name -> which of R, G, B it has.
-        std::map<std::string, std::array<bool, 3>> groups;
+        // Layer name -> which of R, G, B and Y it has.
+        std::map<std::string, std::array<bool, 4>> groups;
         for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
             const std::string name = it.name();
             const size_t dot = name.rfind('.');
             const std::string layer = dot == std::string::npos ? "" : name.substr(0, dot);
             const std::string suffix = dot == std::string::npos ? name : name.substr(dot + 1);
-            for (int c = 0; c < 3; ++c) {
-                if (suffix != kRgb[c]) continue;
+            for (int c = 0; c < 4; ++c) {
+                if (suffix != (c < 3 ? kRgb[c] : "Y")) continue;
                 if (it.channel().xSampling != 1 || it.channel().ySampling != 1)
                     throw ImageError("channel '" + name + "' is subsampled");
                 groups[layer][c] = true;
@@ -118,20 +121,37 @@ Image read_exr(const std::string& path) {
         const size_t x_stride = 3 * sizeof(float);
         const size_t y_stride = x_stride * size_t(image.width);
         image.layers.reserve(groups.size());
+        std::vector<size_t> grey; // layers read from Y alone, replicated into G and B below
         for (const auto& [layer, present] : groups) {
-            for (int c = 0; c < 3; ++c)
-                if (!present[c])
-                    throw ImageError("layer '" + layer + "' lacks channel " +
-                                     channel_name(layer, c));
+            const bool any_rgb = present[0] || present[1] || present[2];
+            if (any_rgb) {
+                for (int c = 0; c < 3; ++c)
+                    if (!present[c])
+                        throw ImageError(fmt::format(
+                            "layer '{}' has {} of R, G, B but lacks channel {} (expected R, G "
+                            "and B, or a single Y channel)",
+                            layer, present[0] + present[1] + present[2], channel_name(layer, c)));
+            }
             image.layers.push_back(
                 ImageLayer{layer, std::vector<float>(3 * size_t(image.width) * image.height)});
             float* data = image.layers.back().rgb.data();
+            if (!any_rgb) { // luminance only (pbrt-v4 and OpenEXR's "Y" images): read into R
+                grey.push_back(image.layers.size() - 1);
+                frame.insert(layer.empty() ? "Y" : layer + ".Y",
+                             Imf::Slice::Make(Imf::FLOAT, data, window, x_stride, y_stride));
+                continue;
+            }
             for (int c = 0; c < 3; ++c)
                 frame.insert(channel_name(layer, c),
                              Imf::Slice::Make(Imf::FLOAT, data + c, window, x_stride, y_stride));
         }
         in.setFrameBuffer(frame);
         in.readPixels(window.min.y, window.max.y);
+        for (size_t l : grey) {
+            std::vector<float>& rgb = image.layers[l].rgb;
+            for (size_t i = 0; i < rgb.size(); i += 3)
+                rgb[i + 1] = rgb[i + 2] = rgb[i];
+        }
 
         for (auto it = header.begin(); it != header.end(); ++it)
             if (auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
@@ -140,6 +160,13 @@ Image read_exr(const std::string& path) {
     } catch (const std::exception& e) {
         throw ImageError("cannot read '" + path + "': " + e.what());
     }
+}
+
+Image read_image_file(const std::string& path) {
+    std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
+    for (char& c : ext)
+        c = (char)std::tolower((unsigned char)c);
+    return ext == ".pfm" ? read_pfm(path) : read_exr(path);
 }
 
 } // namespace mltedit

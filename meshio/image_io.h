@@ -43,8 +43,13 @@ class ImageError : public std::runtime_error {
 void write_exr(const std::string& path, const Image& image, OutputSet* set = nullptr);
 
 // Groups the channels X.R, X.G, X.B into layer X (and R, G, B into layer ""), in channel-name
-// order; groups without R, G or B (alpha, depth, positions) are ignored.
+// order. A group with a Y channel and none of R, G, B (a luminance-only image, 1 channel) becomes
+// a grey layer, Y in all three. Other groups (alpha, depth, positions) are ignored.
 Image read_exr(const std::string& path);
+
+// An image file by its extension: .pfm (pfm_io.h) or, otherwise, OpenEXR (read_exr). For the
+// commands that take images (--source, diff).
+Image read_image_file(const std::string& path);
 
 // The sRGB transfer function (IEC 61966-2-1) of a linear value clamped to [0, 1]; NaN gives 0.
 float srgb_encode(float linear);

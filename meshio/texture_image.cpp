@@ -54,18 +54,19 @@ void read_hdr(const std::string& path, const SourceLoc& where, const std::string
     stbi_image_free(data);
 }
 
+// OpenEXR or PFM: floats, linear, through read_image_file.
 void read_exr_image(const std::string& path, const SourceLoc& where, const std::string& what,
                     RgbFile& image) {
     Image exr;
     try {
-        exr = read_exr(path);
+        exr = read_image_file(path);
     } catch (const ImageError& e) {
         throw SceneError(where, "cannot read " + what + ": " + e.what());
     }
     const ImageLayer* main = exr.find_layer("");
     if (!main)
         throw SceneError(where,
-                         what + " '" + path + "' has no R, G, B channels (expected an RGB image)");
+                         what + " '" + path + "' has no R, G, B or Y channels (expected an RGB or a grey image)");
     image.width = exr.width, image.height = exr.height;
     image.rgb = main->rgb;
 }
@@ -82,7 +83,7 @@ std::string lower_extension(const std::string& path) {
 void read_rgb_file(const std::string& path, const SourceLoc& where, const std::string& what,
                    ImageEncoding encoding, RgbFile& image) {
     const std::string ext = lower_extension(path);
-    if (ext == ".exr")
+    if (ext == ".exr" || ext == ".pfm")
         read_exr_image(path, where, what, image);
     else if (ext == ".hdr")
         read_hdr(path, where, what, image);
@@ -99,15 +100,15 @@ std::shared_ptr<const TextureImage> load_texture_image(const std::string& path,
     auto image = std::make_shared<TextureImage>();
     image->path = path;
     const std::string ext = lower_extension(path);
-    if (ext == ".exr" || ext == ".hdr" || ext == ".png" || ext == ".tga" || ext == ".jpg" ||
-        ext == ".jpeg" || ext == ".bmp") {
+    if (ext == ".exr" || ext == ".pfm" || ext == ".hdr" || ext == ".png" || ext == ".tga" ||
+        ext == ".jpg" || ext == ".jpeg" || ext == ".bmp") {
         RgbFile file;
         read_rgb_file(path, where, "the texture image", encoding, file);
         image->width = file.width, image->height = file.height;
         image->rgb = std::move(file.rgb);
     } else
         throw SceneError(where, "texture image '" + path + "' has an unsupported format " +
-                                    "(expected .png, .tga, .jpg, .jpeg, .bmp, .hdr or .exr)");
+                                    "(expected .png, .tga, .jpg, .jpeg, .bmp, .hdr, .pfm or .exr)");
     if (image->width <= 0 || image->height <= 0)
         throw SceneError(where, "texture image '" + path + "' has no pixels");
     for (float& v : image->rgb)

@@ -2,8 +2,9 @@
 //
 // Formats: PNG, TGA, JPEG, BMP (8 bits; PNG also 16) through stb_image, decoded to linear by the
 // texture's encoding (pbrt-v4 "encoding": "sRGB", the default, "linear" or "gamma <g>"); Radiance
-// .hdr (linear, stb_image) and OpenEXR (the R, G, B channels of the main layer; linear, the
-// encoding does not apply, as in pbrt-v4). Grey images are replicated into rgb; alpha is ignored.
+// .hdr (linear, stb_image), PFM (pfm_io.h) and OpenEXR (the R, G, B channels of the main layer,
+// or its Y channel; linear, the encoding does not apply, as in pbrt-v4). Grey images (1-channel
+// PNG, Y-only EXR, "Pf" PFM) are replicated into rgb; alpha is ignored.
 // Negative and non-finite values become 0.
 #pragma once
 
@@ -26,7 +27,7 @@ struct RgbFile {
     std::vector<float> rgb;
 };
 
-// Reads `path` by its extension: .exr (the main layer), .hdr, anything else through stb_image
+// Reads `path` by its extension: .exr (the main layer), .pfm, .hdr, anything else through stb_image
 // decoded by `encoding`. Errors are SceneErrors at `where` naming `what` ("the texture image",
 // "the environment map") and the file. The callers check the extension list they accept first.
 void read_rgb_file(const std::string& path, const SourceLoc& where, const std::string& what,

@@ -201,8 +201,26 @@ TEST_CASE("environment maps load from EXR and PNG; square is equal-area, else la
                                 "\"sky.txt\"\n",
                                 false, dir.path().string()),
                       Catch::Contains("test.pbrt:2:24: error: the environment map") &&
-                          Catch::Contains("has the extension '.txt' (supported: .exr, .png, "
-                                          ".hdr)"));
+                          Catch::Contains("has the extension '.txt' (supported: .exr, .pfm, "
+                                          ".png, .hdr)"));
+    // PFM maps (13 folders of the public pbrt-v4 collection): little-endian RGB, rows bottom-up,
+    // read like the EXR (issue 13).
+    {
+        std::string pfm = "PF\n4 4\n-1\n";
+        for (int y = 3; y >= 0; --y) // the file's first row is the image's bottom row
+            for (int x = 0; x < 4; ++x)
+                for (int c = 0; c < 3; ++c) {
+                    const float v = exr.layers[0].rgb[3 * (4 * y + x) + c];
+                    pfm.append(reinterpret_cast<const char*>(&v), 4); // x86: little-endian
+                }
+        dir.write("sky.pfm", pfm);
+        SceneDesc f = load_text("WorldBegin\nLightSource \"infinite\" \"string filename\" "
+                                "\"sky.pfm\"\n",
+                                false, dir.path().string());
+        REQUIRE(f.lights[0].map);
+        CHECK(f.lights[0].map->rgb == exr.layers[0].rgb);
+        CHECK(f.lights[0].map->mapping == EnvironmentMap::EqualArea);
+    }
     CHECK_THROWS_WITH(load_text("WorldBegin\nScale 1 2 1\nLightSource \"infinite\" \"string "
                                 "filename\" \"sky.exr\"\n",
                                 false, dir.path().string()),

@@ -1,9 +1,16 @@
 // test_image_io.cpp: EXR layers and metadata round trip, PNG output, and atomic writes.
 #include "meshio/image_io.h"
 
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfOutputFile.h>
+
 #include <catch2/catch.hpp>
 #include <stb_image.h>
 
+#include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -241,4 +248,94 @@ TEST_CASE("image_io: a write replaces an existing file", "[image_io]") {
     image.layers[0].rgb[0] = 42;
     write_exr(path, image);
     CHECK(read_exr(path).layers.at(0).rgb[0] == 42);
+}
+
+namespace {
+
+// A PFM file: header text, then the floats of `values` (rows bottom-up) in the byte order the
+// scale's sign gives, cut to `keep` bytes of pixels when it is smaller.
+void write_pfm(const std::string& path, const std::string& header, const std::vector<float>& values,
+               bool little, size_t keep = ~size_t(0)) {
+    std::string bytes = header;
+    for (float v : values) {
+        uint32_t b;
+        std::memcpy(&b, &v, 4);
+        for (int i = 0; i < 4; ++i)
+            bytes += char(little ? (b >> (8 * i)) & 0xff : (b >> (8 * (3 - i))) & 0xff);
+    }
+    if (keep < bytes.size() - header.size()) bytes.resize(header.size() + keep);
+    std::ofstream(path, std::ios::binary) << bytes;
+}
+
+} // namespace
+
+TEST_CASE("image_io: PFM images in both byte orders, grey and RGB, bottom row first",
+          "[image_io][pfm]") {
+    TempDir dir;
+    // 2x2 RGB, little-endian: file rows bottom-up, so the image's top row is the file's second.
+    const std::vector<float> bottom_up = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
+    write_pfm(dir.file("le.pfm"), "PF\n2 2\n-1.0\n", bottom_up, true);
+    Image le = read_image_file(dir.file("le.pfm"));
+    REQUIRE(le.width == 2);
+    REQUIRE(le.height == 2);
+    CHECK(le.layers[0].rgb == std::vector<float>{7, 8, 9, 10, 11, 12, 1, 2, 3, 4, 5, 6});
+    // Big-endian, with pbrt-v4's |scale| applied.
+    write_pfm(dir.file("be.pfm"), "PF\n2 2\n2\n", bottom_up, false);
+    CHECK(read_image_file(dir.file("be.pfm")).layers[0].rgb ==
+          std::vector<float>{14, 16, 18, 20, 22, 24, 2, 4, 6, 8, 10, 12});
+    // Grey: one value per pixel, replicated.
+    write_pfm(dir.file("grey.pfm"), "Pf 1 2 -1 ", {0.25f, 0.75f}, true);
+    CHECK(read_image_file(dir.file("grey.pfm")).layers[0].rgb ==
+          std::vector<float>{0.75f, 0.75f, 0.75f, 0.25f, 0.25f, 0.25f});
+    // Bad input names the file and what was expected.
+    write_pfm(dir.file("cut.pfm"), "PF\n2 2\n-1\n", bottom_up, true, 40);
+    CHECK_THROWS_WITH(read_image_file(dir.file("cut.pfm")),
+                      Catch::Contains("cut.pfm") &&
+                          Catch::Contains("truncated (2x2x3 floats need 48 bytes, the file has 40)"));
+    write_pfm(dir.file("magic.pfm"), "P6\n2 2\n255\n", {}, true);
+    CHECK_THROWS_WITH(read_image_file(dir.file("magic.pfm")),
+                      Catch::Contains("not a PFM file (it starts with 'P6'"));
+    write_pfm(dir.file("size.pfm"), "PF\n-2 2\n-1\n", bottom_up, true);
+    CHECK_THROWS_WITH(read_image_file(dir.file("size.pfm")),
+                      Catch::Contains("the PFM width is '-2'"));
+    write_pfm(dir.file("scale.pfm"), "PF\n2 2\nnan\n", bottom_up, true);
+    CHECK_THROWS_WITH(read_image_file(dir.file("scale.pfm")),
+                      Catch::Contains("the PFM scale is 'nan'"));
+    write_pfm(dir.file("short.pfm"), "PF\n2", {}, true);
+    CHECK_THROWS_WITH(read_image_file(dir.file("short.pfm")),
+                      Catch::Contains("expected the width in the PFM header"));
+}
+
+TEST_CASE("image_io: a Y-only EXR reads as a grey layer; partial RGB says what it lacks",
+          "[image_io]") {
+    TempDir dir;
+    auto write_channels = [&](const std::string& path, const std::vector<std::string>& names) {
+        const int w = 3, h = 2;
+        Imf::Header header(w, h);
+        std::vector<std::vector<float>> data(names.size());
+        Imf::FrameBuffer frame;
+        for (size_t c = 0; c < names.size(); ++c) {
+            data[c].resize(w * h);
+            for (int i = 0; i < w * h; ++i)
+                data[c][i] = 0.5f * float(i) + float(c);
+            header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
+            frame.insert(names[c], Imf::Slice(Imf::FLOAT, (char*)data[c].data(), sizeof(float),
+                                              sizeof(float) * w));
+        }
+        Imf::OutputFile out(path.c_str(), header);
+        out.setFrameBuffer(frame);
+        out.writePixels(h);
+    };
+    write_channels(dir.file("y.exr"), {"Y"});
+    Image y = read_exr(dir.file("y.exr"));
+    REQUIRE(y.layers.size() == 1);
+    CHECK(y.layers[0].name.empty());
+    for (int i = 0; i < 6; ++i)
+        for (int c = 0; c < 3; ++c)
+            CHECK(y.layers[0].rgb[3 * i + c] == 0.5f * float(i));
+    write_channels(dir.file("r.exr"), {"R"});
+    CHECK_THROWS_WITH(read_exr(dir.file("r.exr")),
+                      Catch::Contains("r.exr") &&
+                          Catch::Contains("has 1 of R, G, B but lacks channel G (expected R, G "
+                                          "and B, or a single Y channel)"));
 }

@@ -10,9 +10,11 @@
 #include "kernels/shared/geometry/surface.h"
 #include "kernels/shared/bsdf/texture.h"
 #include "meshio/edit.h"
+#include "meshio/image_io.h"
 #include "tests/support/render_harness.h"
 #include "tests/support/scene_text.h"
 
+#include <OpenEXR/ImfRgbaFile.h>
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
 #include <stb_image_write.h>
@@ -21,6 +23,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <random>
 
 using namespace mltedit;
@@ -255,6 +258,43 @@ TEST_CASE("imagemap: 8-bit images are decoded by their encoding (sRGB default, l
         double mean = (srgb(0) + srgb(10) + srgb(128)) / 3;
         CHECK(rgb[0] == Approx(mean));
         CHECK(rgb[1] == Approx(mean));
+    }
+}
+
+TEST_CASE("imagemap: 1-channel PNG and EXR and PFM images are grey textures", "[textures][parser]") {
+    // Issue 13: 1-channel EXR textures were refused with "layer '' lacks channel R".
+    TempDir dir;
+    const uint8_t grey_codes[2] = {0, 255};
+    REQUIRE(stbi_write_png(dir.file("g.png").c_str(), 2, 1, 1, grey_codes, 2) != 0);
+    Image y;
+    y.width = 2, y.height = 1;
+    y.layers.push_back({"", {0.25f, 0.25f, 0.25f, 4.0f, 4.0f, 4.0f}});
+    write_exr(dir.file("rgb.exr"), y);
+    {
+        // The same pixels as a Y-only EXR: its one channel written through OpenEXR's RGBA API.
+        Imf::RgbaOutputFile out(dir.file("y.exr").c_str(), 2, 1, Imf::WRITE_Y);
+        Imf::Rgba px[2] = {Imf::Rgba(0.25f, 0.25f, 0.25f), Imf::Rgba(4.0f, 4.0f, 4.0f)};
+        out.setFrameBuffer(px, 1, 2);
+        out.writePixels(1);
+    }
+    std::string pfm = "Pf\n2 1\n-1\n";
+    for (float v : {0.25f, 4.0f})
+        pfm.append(reinterpret_cast<const char*>(&v), 4);
+    std::ofstream(dir.file("g.pfm"), std::ios::binary) << pfm;
+    for (const char* file : {"g.png", "y.exr", "g.pfm", "rgb.exr"}) {
+        INFO(file);
+        SceneDesc s = load_text(
+            world(fmt::format(R"(Texture "t" "spectrum" "imagemap" "string filename" "{}"
+)",
+                              file)),
+            false, dir.path().string());
+        const std::vector<float>& rgb = s.textures.images.at(0)->rgb;
+        REQUIRE(rgb.size() == 6);
+        const bool png = std::string(file) == "g.png";
+        for (int c = 0; c < 3; ++c) {
+            CHECK(rgb[c] == Approx(png ? 0.0f : 0.25f));
+            CHECK(rgb[3 + c] == Approx(png ? 1.0f : 4.0f));
+        }
     }
 }
 

@@ -49,7 +49,7 @@ void print_diff(const DiffCli& c, const ImageDiff& d) {
 
 // The same figures inside the edited region that --region's difference image marks.
 void print_region(const DiffCli& c, const Image& ia, const Image& ib) {
-    Image id = read_exr(c.region);
+    Image id = read_image_file(c.region);
     std::vector<uint8_t> mask = edited_region(id, ib, c.threshold, c.region, c.b);
     ImageDiff r = diff_images(ia, ib, c.a, c.b, &mask);
     fmt::print("region pixels {} of {}\n", r.pixels, mask.size());
@@ -69,7 +69,7 @@ void print_region(const DiffCli& c, const Image& ia, const Image& ib) {
 }
 
 int run_diff(const DiffCli& c) {
-    Image ia = read_exr(c.a), ib = read_exr(c.b);
+    Image ia = read_image_file(c.a), ib = read_image_file(c.b);
     if (!c.layer.empty()) select_layer(ia, c.layer, c.a);
     print_diff(c, diff_images(ia, ib, c.a, c.b));
     if (!c.region.empty()) print_region(c, ia, ib);
@@ -80,7 +80,7 @@ int run_diff(const DiffCli& c) {
 
 Command add_diff_command(CLI::App& app) {
     auto c = std::make_shared<DiffCli>();
-    CLI::App* sub = app.add_subcommand("diff", "Compare two EXR images (B is the reference)");
+    CLI::App* sub = app.add_subcommand("diff", "Compare two images, EXR or PFM (B is the reference)");
     sub->add_option("A", c->a, "Image to test")->required()->check(CLI::ExistingFile);
     sub->add_option("B", c->b, "Reference image")->required()->check(CLI::ExistingFile);
     sub->add_option("--layer", c->layer,

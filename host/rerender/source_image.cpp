@@ -67,7 +67,7 @@ void check_origin(const Image& img, const std::string& path, const std::string& 
 
 SourceImage read_and_check(const std::string& path, int w, int h, const std::string& hash,
                            const SourceRequest& r) {
-    Image img = read_exr(path);
+    Image img = read_image_file(path);
     if (img.width != w || img.height != h)
         throw std::runtime_error(
             fmt::format("--source {} is {}x{}, but the render is {}x{} (use --resolution to match)",
