@@ -206,13 +206,22 @@ Material make_thin_dielectric(const MaterialArgs& a) {
     return thin_dielectric_material(dielectric_eta(a.params, "eta", a.textures, a.warnings));
 }
 
+// The reflectance may be a varying texture (living-room of the public pbrt-v4 collection), the
+// transmittance a constant one: the kernel's texture slot for reflectance (texture.h) is the
+// only one this material has. A texture is evaluated and clamped per hit, so it cannot take
+// "scale" here: a scale other than 1 with it is refused (Texture "scale" folds it in instead).
 Material make_diffuse_transmission(const MaterialArgs& a) {
     const float3 quarter = make_float3(0.25f, 0.25f, 0.25f);
+    uint tex = 0;
     float3 r = color_or_texture(a.params, "reflectance", quarter, a.textures, ColorUse::Reflectance,
-                                Range::NonNegative);
+                                Range::NonNegative, &tex);
     float3 t = color_or_texture(a.params, "transmittance", quarter, a.textures,
                                 ColorUse::Reflectance, Range::NonNegative);
     float scale = a.params.get_float("scale", 1, Range::NonNegative);
+    if (tex != 0 && scale != 1)
+        a.params.fail(*a.params.find("scale"),
+                      "is not supported with a textured reflectance; scale the texture instead "
+                      "(Texture \"...\" \"spectrum\" \"scale\")");
     float_or_texture(a.params, "sigma", 0, a.textures, Range::NonNegative); // pbrt-v4 ignores it
     a.params.get_bool("remaproughness", true);                              // likewise
     auto unit = [](float3 c) {
@@ -220,12 +229,14 @@ Material make_diffuse_transmission(const MaterialArgs& a) {
     };
     r = unit(r * scale);
     t = unit(t * scale);
-    if (r.x + t.x > 1 || r.y + t.y > 1 || r.z + t.z > 1)
+    if (tex == 0 && (r.x + t.x > 1 || r.y + t.y > 1 || r.z + t.z > 1))
         a.warnings.push_back(a.type_loc.str() + ": warning: reflectance + transmittance of " +
                              a.params.context() +
                              " exceeds 1: the surface scatters more than it "
                              "receives (pbrt-v4 renders it the same way)");
-    return diffuse_transmission_material(r, t);
+    Material m = diffuse_transmission_material(r, t);
+    m.tex_reflectance = tex;
+    return m;
 }
 
 // pbrt-v4 "mix": two named materials (defined before the mix) and the probability of the second.
@@ -323,9 +334,23 @@ void check_mixes(const SceneDesc& scene, const SourceLoc& loc) {
 Material make_material(const std::string& type, const SourceLoc& type_loc, const ParamList& params,
                        const TextureTable& textures, const SceneDesc& scene,
                        const LoadOptions& options, std::vector<std::string>& warnings) {
-    for (const MaterialReader& reader : kReaders)
-        if (type == reader.type)
+    for (const MaterialReader& reader : kReaders) {
+        if (type != reader.type) continue;
+        if (!options.lenient)
             return reader.make(MaterialArgs{type, type_loc, params, textures, scene, warnings});
+        // --lenient: a supported type with a parameter mltedit cannot render (conductor
+        // "reflectance", a textured transmittance, a mix naming an unknown material) is an
+        // unsupported material too, downgraded the same way, with the reader's own reason.
+        try {
+            return reader.make(MaterialArgs{type, type_loc, params, textures, scene, warnings});
+        } catch (const SceneError& e) {
+            params.mark_all_used();
+            warnings.push_back(type_loc.str() + ": warning: " + params.context() +
+                               " cannot be rendered as written (" + e.what() +
+                               "); substituted a grey diffuse (reflectance 0.5) (--lenient)");
+            return diffuse_material(kGrey);
+        }
+    }
     std::string message = "material type \"" + type + "\" (" + params.context() +
                           ") is not supported; supported: " + kSupportedMaterials;
     if (!options.lenient) throw SceneError(type_loc, message);

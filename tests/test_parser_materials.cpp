@@ -230,6 +230,48 @@ TEST_CASE("lenient loading substitutes and skips with warnings", "[parser]") {
     CHECK(s.warnings.size() == 5); // no "unused parameter" noise for substituted things
 }
 
+TEST_CASE("lenient loading also downgrades supported types with parameters it cannot render",
+          "[parser]") {
+    // Issue 13: --lenient substituted unknown types only; a supported type with an unsupported
+    // parameter still failed the load.
+    std::string text = world(
+        "Texture \"c\" \"spectrum\" \"checkerboard\"\n"
+        "MakeNamedMaterial \"gold\" \"string type\" \"conductor\" \"rgb reflectance\" [ 1 0.8 0 "
+        "]\n"
+        "MakeNamedMaterial \"leaf\" \"string type\" \"diffusetransmission\" "
+        "\"texture transmittance\" \"c\"\n");
+    CHECK_THROWS_WITH(load_text(text), Catch::Contains("test.pbrt:3:52: error: parameter \"rgb "
+                                                       "reflectance\""));
+    SceneDesc s = load_text(text, true);
+    check_rgb(named(s, "gold").reflectance, 0.5f, 0.5f, 0.5f);
+    CHECK(named(s, "gold").type == MLT_MAT_DIFFUSE);
+    CHECK(named(s, "leaf").type == MLT_MAT_DIFFUSE);
+    CHECK(has_warning(s, "test.pbrt:3:26: warning: MakeNamedMaterial \"gold\" cannot be rendered "
+                         "as written"));
+    CHECK(has_warning(s, "test.pbrt:4:26: warning: MakeNamedMaterial \"leaf\" cannot be rendered "
+                         "as written"));
+    CHECK(s.warnings.size() == 2);
+}
+
+TEST_CASE("diffusetransmission takes a textured reflectance", "[parser][textures]") {
+    // Issue 13: living-room and living-room-2 of the public collection did not load.
+    SceneDesc s = load_text(world(
+        "Texture \"c\" \"spectrum\" \"checkerboard\" \"rgb tex1\" [ 0.1 0.2 0.3 ]\n"
+        "MakeNamedMaterial \"leaf\" \"string type\" \"diffusetransmission\" "
+        "\"texture reflectance\" \"c\" \"rgb transmittance\" [ 0.5 0.4 0.3 ]\n"));
+    const Material& leaf = named(s, "leaf");
+    CHECK(leaf.type == MLT_MAT_DIFFUSE_TRANSMISSION);
+    CHECK(leaf.tex_reflectance == s.textures.spectrum_nodes.at("c") + 1);
+    check_rgb(leaf.tint, 0.5f, 0.4f, 0.3f);
+    CHECK(s.warnings.empty());
+    CHECK_THROWS_WITH(
+        load_text(world("Texture \"c\" \"spectrum\" \"checkerboard\"\n"
+                        "Material \"diffusetransmission\" \"texture reflectance\" \"c\" "
+                        "\"float scale\" 2\n")),
+        Catch::Contains("\"float scale\"") &&
+            Catch::Contains("is not supported with a textured reflectance"));
+}
+
 TEST_CASE("an edit can redefine a named material in place on a loaded scene", "[parser]") {
     // The parser state can be seeded from an existing SceneDesc (what edit files will need).
     SceneDesc s = load_text(world("MakeNamedMaterial \"Floor\" \"string type\" \"diffuse\"\n"

@@ -52,45 +52,53 @@ Shape "trianglemesh" "point3 P" [ -1 -1 0  1 -1 0  1 1 0  -1 1 0 ]
 
 TEST_CASE("a diffuse quad with a constant-colour imagemap renders as the same rgb reflectance",
           "[textures][render]") {
-    TempDir dir;
-    write_png(dir.file("flat.png"), 3, 2,
-              std::vector<uint8_t>{180, 100, 40, 180, 100, 40, 180, 100, 40, 180, 100, 40, 180, 100,
-                                   40, 180, 100, 40});
-    SceneDesc textured = load_scene_from_string(
-        quad_scene(R"(Texture "flat" "spectrum" "imagemap" "string filename" "flat.png"
-Material "diffuse" "texture reflectance" "flat")"),
-        "quad", dir.path().string());
-    const std::vector<float>& c = textured.textures.images.at(0)->rgb;
-    SceneDesc plain = load_scene_from_string(
-        quad_scene(
-            fmt::format(R"(Material "diffuse" "rgb reflectance" [ {} {} {} ])", c[0], c[1], c[2])),
-        "quad", ".");
-    RenderedImage a = test::render_desc(textured, 64, 11);
-    RenderedImage b = test::render_desc(plain, 64, 12);
-    REQUIRE(a.nonfinite_samples == 0);
-    test::BlockTestResult blocks =
-        test::block_z_test(a.mean, a.variance, b.mean, b.variance, 16, 16, 4, 0.01);
-    INFO(blocks.first_failure);
-    CHECK(blocks.tested > 0);
-    CHECK(blocks.failures == 0);
-    // The image means, whose standard errors are far smaller than a pixel's.
-    for (int ch = 0; ch < 3; ++ch) {
-        double ma = 0, mb = 0, va = 0, vb = 0;
-        for (size_t i = ch; i < a.mean.size(); i += 3)
-            ma += a.mean[i], mb += b.mean[i], va += a.variance[i], vb += b.variance[i];
-        double n = a.mean.size() / 3.0;
-        CHECK(std::fabs(ma / n - mb / n) < 4 * std::sqrt(va + vb) / n + 1e-6);
+    // diffusetransmission too (issue 13): its reflectance takes the same texture slot.
+    for (const std::string type : {"diffuse", "diffusetransmission"}) {
+        INFO(type);
+        const std::string extra =
+            type == "diffuse" ? "" : " \"rgb transmittance\" [ 0.3 0.2 0.1 ]";
+        TempDir dir;
+        write_png(dir.file("flat.png"), 3, 2,
+                  std::vector<uint8_t>{180, 100, 40, 180, 100, 40, 180, 100, 40, 180, 100, 40,
+                                       180, 100, 40, 180, 100, 40});
+        SceneDesc textured = load_scene_from_string(
+            quad_scene("Texture \"flat\" \"spectrum\" \"imagemap\" \"string filename\" "
+                       "\"flat.png\"\nMaterial \"" +
+                       type + "\" \"texture reflectance\" \"flat\"" + extra),
+            "quad", dir.path().string());
+        const std::vector<float>& c = textured.textures.images.at(0)->rgb;
+        SceneDesc plain = load_scene_from_string(
+            quad_scene(fmt::format(R"(Material "{}" "rgb reflectance" [ {} {} {} ]{})", type,
+                                   c[0], c[1], c[2], extra)),
+            "quad", ".");
+        RenderedImage a = test::render_desc(textured, 64, 11);
+        RenderedImage b = test::render_desc(plain, 64, 12);
+        REQUIRE(a.nonfinite_samples == 0);
+        test::BlockTestResult blocks =
+            test::block_z_test(a.mean, a.variance, b.mean, b.variance, 16, 16, 4, 0.01);
+        INFO(blocks.first_failure);
+        CHECK(blocks.tested > 0);
+        CHECK(blocks.failures == 0);
+        // The image means, whose standard errors are far smaller than a pixel's.
+        for (int ch = 0; ch < 3; ++ch) {
+            double ma = 0, mb = 0, va = 0, vb = 0;
+            for (size_t i = ch; i < a.mean.size(); i += 3)
+                ma += a.mean[i], mb += b.mean[i], va += a.variance[i], vb += b.variance[i];
+            double n = a.mean.size() / 3.0;
+            CHECK(std::fabs(ma / n - mb / n) < 4 * std::sqrt(va + vb) / n + 1e-6);
+        }
+        // And a texture that is not constant changes the picture (the check above can fail).
+        write_png(dir.file("flat.png"), 1, 1, {20, 20, 20});
+        SceneDesc dark = load_scene_from_string(
+            quad_scene("Texture \"flat\" \"spectrum\" \"imagemap\" \"string filename\" "
+                       "\"flat.png\"\nMaterial \"" +
+                       type + "\" \"texture reflectance\" \"flat\"" + extra),
+            "quad", dir.path().string());
+        RenderedImage d = test::render_desc(dark, 64, 13);
+        test::BlockTestResult differ =
+            test::block_z_test(d.mean, d.variance, b.mean, b.variance, 16, 16, 4, 0.01);
+        CHECK(differ.failures > 0);
     }
-    // And a texture that is not constant changes the picture (the check above can fail).
-    write_png(dir.file("flat.png"), 1, 1, {20, 20, 20});
-    SceneDesc dark = load_scene_from_string(
-        quad_scene(R"(Texture "flat" "spectrum" "imagemap" "string filename" "flat.png"
-Material "diffuse" "texture reflectance" "flat")"),
-        "quad", dir.path().string());
-    RenderedImage d = test::render_desc(dark, 64, 13);
-    test::BlockTestResult differ =
-        test::block_z_test(d.mean, d.variance, b.mean, b.variance, 16, 16, 4, 0.01);
-    CHECK(differ.failures > 0);
 }
 
 TEST_CASE("an edit that swaps a material's texture gives D = PT(T) - PT(S)",
