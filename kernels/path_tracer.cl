@@ -37,7 +37,7 @@ __kernel void render_pt(MLT_SCENE_KERNEL_ARGS, PtPass pass, __global float4* mea
     float3 old_mean = mean[id].xyz, old_m2 = m2[id].xyz;
     float3 delta = pass_mean - old_mean;
     mean[id] = (float4)(old_mean + delta * (nb / n), 0.0f);
-    m2[id] = (float4)(old_m2 + pass_m2 + delta * delta * (na * nb / n), 0.0f);
+    m2[id] = (float4)(saturate_moment(old_m2 + pass_m2 + delta * delta * (na * nb / n)), 0.0f);
     nonfinite[id] += bad;
     ray_count[id] += rays;
 }

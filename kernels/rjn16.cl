@@ -42,7 +42,11 @@ __kernel void render_rjn16(MLT_SCENE_KERNEL_ARGS, PtPass pass, __global float4* 
     float w = na * nb / n;
     mean_d[id] = (float4)(od + ed * (nb / n), 0.0f);
     mean_f[id] = (float4)(of + ef * (nb / n), 0.0f);
-    m2_d[id] = (float4)(m2_d[id].xyz + sdd + ed * ed * w, 0.0f);
-    m2_f[id] = (float4)(m2_f[id].xyz + sff + ef * ef * w, 0.0f);
-    c_df[id] = (float4)(c_df[id].xyz + sdf + ed * ef * w, 0.0f);
+    m2_d[id] = (float4)(saturate_moment(m2_d[id].xyz + sdd + ed * ed * w), 0.0f);
+    m2_f[id] = (float4)(saturate_moment(m2_f[id].xyz + sff + ef * ef * w), 0.0f);
+    // Past the float range the co-moment has no meaningful value; 0, as the variances beside it
+    // are +inf (the blend then gives that estimate no weight).
+    float3 cdf = c_df[id].xyz + sdf + ed * ef * w;
+    c_df[id] = (float4)(isfinite(cdf.x) ? cdf.x : 0.0f, isfinite(cdf.y) ? cdf.y : 0.0f,
+                        isfinite(cdf.z) ? cdf.z : 0.0f, 0.0f);
 }

@@ -186,6 +186,37 @@ TEST_CASE("an image too large fails at once and says what it needs", "[cli]") {
     CHECK(fs::is_empty(dir.path()));
 }
 
+TEST_CASE("variances past the float range are +inf with a warning, never NaN", "[cli]") {
+    // Issue 13: an emitter of 1e30 gave NaN variance layers (inf - inf in Welford's update).
+    test::TempDir dir;
+    std::ifstream in(kBox);
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    const std::string light = "\"rgb L\" [ 17 12 4 ]";
+    REQUIRE(text.find(light) != std::string::npos);
+    text.replace(text.find(light), light.size(), "\"rgb L\" [ 1e30 1e30 1e30 ]");
+    write_file(dir.str("bright.pbrt"), text);
+    for (const char* integrator : {"path", "pssmlt"}) {
+        INFO(integrator);
+        test::CliResult r = test::run_mltedit(
+            "render " + dir.str("bright.pbrt") + " --resolution 16x16 --spp 4 --chains 64 "
+            "--integrator " + integrator + " -o " + dir.str("b.exr"));
+        INFO(r.output);
+        REQUIRE(r.status == 0);
+        CHECK_THAT(r.output, Catch::Contains("of layer 'variance' are beyond the range of 32-bit "
+                                             "floats and are stored as inf"));
+        Image img = read_exr(dir.str("b.exr"));
+        size_t inf = 0;
+        for (const ImageLayer& layer : img.layers)
+            for (float v : layer.rgb) {
+                REQUIRE_FALSE(std::isnan(v));
+                inf += std::isinf(v);
+            }
+        CHECK(inf > 0);
+        for (float v : img.find_layer("")->rgb)
+            CHECK(std::isfinite(v)); // the image itself is fine: 1e30 fits a float
+    }
+}
+
 TEST_CASE("a scene without a light source gets a warning", "[cli]") {
     test::TempDir dir;
     std::string scene = dir.str("dark.pbrt");

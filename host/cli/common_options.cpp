@@ -175,6 +175,26 @@ std::string png_path_for(const std::string& exr_path) {
     return exr_path.substr(0, exr_path.size() - 4) + ".png";
 }
 
+void warn_unrepresentable(const Image& image, const std::string& exr_path) {
+    const float limit = image.half ? 65504.0f : std::numeric_limits<float>::max();
+    for (const ImageLayer& layer : image.layers) {
+        size_t count = 0;
+        float largest = 0;
+        for (float v : layer.rgb)
+            if (!(std::fabs(v) <= limit)) ++count, largest = std::fmax(largest, std::fabs(v));
+        if (count == 0) continue;
+        fmt::print(stderr,
+                   "{}: warning: {} values of layer '{}' are beyond the range of {} floats{} "
+                   "and are stored as inf{}\n",
+                   exr_path, count, layer.name.empty() ? "main" : layer.name,
+                   image.half ? "16-bit half" : "32-bit",
+                   std::isfinite(largest) ? fmt::format(" (up to {:.3g})", largest) : "",
+                   image.half ? " (write without --half)"
+                              : " (the scene's emission is too bright for a float variance: "
+                                "scale it down)");
+    }
+}
+
 bool russian_roulette(const CommonOptions& o, bool chain) {
     return o.rr == "on" || (o.rr == "auto" && !chain);
 }

@@ -52,4 +52,9 @@ SceneOverrides scene_overrides(const CommonOptions& o);
 std::string output_exr_path(const CommonOptions& o, const SceneDesc& scene);
 std::string png_path_for(const std::string& exr_path);
 
+// Warns on stderr, per layer of `image`, about values its EXR cannot hold: +-inf (a variance
+// past the float range: emitters of about 1e19 and brighter) and, with Image.half, finite
+// values beyond half's 65504, which the file stores as inf. Nothing is changed.
+void warn_unrepresentable(const Image& image, const std::string& exr_path);
+
 } // namespace mltedit::cli

@@ -126,6 +126,7 @@ int run_render(const RenderCli& c) {
     out.layers.push_back({"variance", img.variance});
     add_render_metadata(c, img, host, device, source, out);
     out.half = c.o.half;
+    warn_unrepresentable(out, exr);
     // The EXR and its preview appear together or not at all (OutputSet).
     OutputSet outputs;
     write_exr(exr, out, &outputs);

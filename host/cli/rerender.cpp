@@ -220,6 +220,7 @@ int run_rerender(const RerenderCli& c) {
             rerender(device, program, scene, src, rerender_options(c, method, n1, n2)), out);
     }
     out.half = o.half;
+    warn_unrepresentable(out, e.exr);
     // The EXR and its preview appear together or not at all (OutputSet).
     OutputSet outputs;
     write_exr(e.exr, out, &outputs);

@@ -151,6 +151,15 @@ MLT_FN uint pass_rr_base(uint rr, uint max_depth) {
     return rr ? MLT_NUM_DIMS(max_depth) : 0u;
 }
 
+// A pass's merged sum of squared deviations (Welford's M2), kept finite or +inf: past the float
+// range (emitters of about 1e19 and brighter) the update computes inf - inf, and NaN variances
+// reached the EXR (issue 13). +inf says "too large to store"; the host warns about it. Finite
+// values are returned unchanged, so images are bit-identical where nothing overflows.
+MLT_FN float3 saturate_moment(float3 m2) {
+    return make_float3(isfinite(m2.x) ? m2.x : MLT_INF, isfinite(m2.y) ? m2.y : MLT_INF,
+                       isfinite(m2.z) ? m2.z : MLT_INF);
+}
+
 // Traces the path of `src` with scene r's BSDF sampling from raster position `raster`. rr_base:
 // the first Russian-roulette dimension (MLT_NUM_DIMS(max_depth)), or 0 for none.
 MLT_FN PathResult trace_path(const SceneView* sc, const SampleSource* src, uint r, float2 raster,
