@@ -157,6 +157,12 @@ else()
   message(WARNING "clang not found: the OpenCL front-end warning tests are skipped")
 endif()
 
+# libFuzzer targets for the scene parser and the mesh loader (tests/fuzz), built by clang in a
+# project of their own and fuzzed 25 s each: a crash, sanitizer report, hang or runaway
+# allocation fails the test. Skipped (exit 77) where no clang with libFuzzer is installed.
+add_test(NAME fuzz_meshio COMMAND ${CMAKE_SOURCE_DIR}/tests/fuzz/run.sh ${CMAKE_BINARY_DIR}/fuzz 25)
+set_tests_properties(fuzz_meshio PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+
 # ------------------------------------------------------------------------------------- benchmarks
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
 foreach(src ${BENCH_SOURCES})

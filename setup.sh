@@ -11,7 +11,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-PACKAGES=(cmake make g++ clang pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers
+PACKAGES=(cmake make g++ clang libclang-rt-14-dev pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers
           opencl-clhpp-headers clinfo libopenmesh-dev libopenexr-dev libimath-dev catch2 libstb-dev
           libcli11-dev libfmt-dev python3)
 

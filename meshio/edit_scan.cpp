@@ -67,8 +67,10 @@ void scan_scene_file(const std::string& path, int depth) {
 } // namespace
 
 std::string read_text(const std::string& path, const char* what) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
+    std::error_code ec; // only regular files: /dev/zero or a FIFO would never end
+    std::ifstream in;
+    if (std::filesystem::is_regular_file(path, ec)) in.open(path, std::ios::binary);
+    if (!in.is_open() || !in)
         throw SceneError(SourceLoc{path, 0, 0},
                          std::string("cannot open ") + what + " '" + path + "'");
     std::ostringstream text;

@@ -11,7 +11,8 @@ namespace mltedit {
 
 std::shared_ptr<const EnvironmentMap> load_environment_map(const std::string& path,
                                                            const SourceLoc& where) {
-    if (!std::filesystem::exists(path))
+    std::error_code ec; // a directory or a device is no image either
+    if (!std::filesystem::is_regular_file(path, ec))
         throw SceneError(where, "the environment map '" + path + "' does not exist");
     auto map = std::make_shared<EnvironmentMap>();
     map->path = path;

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <sstream>
 #include <map>
 #include <tuple>
@@ -133,20 +134,31 @@ std::string lowercase_extension(const std::string& path) {
     return ext;
 }
 
+// OpenMesh's error stream, redirected once from stderr into a buffer that our messages quote.
+// Once: mostream::disconnect drops its target object without deleting it, 16 bytes a call, which
+// connecting and disconnecting around every read leaked (found by tests/fuzz).
+std::ostringstream& openmesh_errors() {
+    static std::ostringstream* captured = [] {
+        auto* s = new std::ostringstream; // reachable for the process's life
+        omerr().disconnect(std::cerr);
+        omerr().connect(*s);
+        return s;
+    }();
+    return *captured;
+}
+
 // Runs OpenMesh's reader with its error stream captured for our message.
 bool read_with_openmesh(const std::string& path, SoupImporter& importer, std::string& log) {
+    static std::mutex one_reader; // the captured stream is shared
+    std::lock_guard<std::mutex> lock(one_reader);
     OpenMesh::IO::Options options;
     options += OpenMesh::IO::Options::VertexNormal;
     options += OpenMesh::IO::Options::VertexTexCoord;
     options += OpenMesh::IO::Options::FaceTexCoord;
-    // The reader's complaints go into our exception instead of stderr.
-    std::ostringstream captured;
-    bool had_cerr = omerr().disconnect(std::cerr);
-    omerr().connect(captured);
+    std::ostringstream& captured = openmesh_errors();
+    captured.str("");
     bool ok = OpenMesh::IO::IOManager().read(path, importer, options);
     omerr() << std::flush;
-    omerr().disconnect(captured);
-    if (had_cerr) omerr().connect(std::cerr);
     log = captured.str();
     while (!log.empty() && (log.back() == '\n' || log.back() == ' '))
         log.pop_back();

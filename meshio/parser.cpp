@@ -19,7 +19,11 @@ namespace {
 // Include depth beyond which a file is assumed to include itself.
 constexpr int kMaxIncludeDepth = 32;
 
+// Only regular files: a directory reads as nothing, and /dev/zero or a FIFO never ends.
 std::string read_text_file(const std::string& path, bool& ok) {
+    std::error_code ec;
+    ok = std::filesystem::is_regular_file(path, ec);
+    if (!ok) return {};
     std::ifstream in(path, std::ios::binary);
     ok = bool(in);
     std::ostringstream text;
@@ -51,7 +55,9 @@ void SceneParser::enter_world() {
 void SceneParser::parse_file(const std::string& path) {
     bool ok = false;
     std::string text = read_text_file(path, ok);
-    if (!ok) throw SceneError(SourceLoc{path, 0, 0}, "cannot open scene file '" + path + "'");
+    if (!ok)
+        throw SceneError(SourceLoc{path, 0, 0},
+                         "cannot open scene file '" + path + "' (expected a readable regular file)");
     Lexer lexer(std::move(text), path);
     parse(lexer, parent_dir(path), 0);
 }
@@ -160,7 +166,9 @@ void SceneParser::include(const Token& word, Lexer& lexer, const std::string& ba
     std::string path = resolve_path(base_dir, file.text);
     bool ok = false;
     std::string text = read_text_file(path, ok);
-    if (!ok) throw SceneError(file.loc, "cannot open included file '" + path + "'");
+    if (!ok)
+        throw SceneError(file.loc, "cannot open included file '" + path +
+                                       "' (expected a readable regular file)");
     Lexer inner(std::move(text), path);
     parse(inner, parent_dir(path), depth + 1);
 }

@@ -67,43 +67,57 @@ void check_ply_header(const std::string& path, const SourceLoc& where) {
                          "truncated or damaged",
                          std::min<uint64_t>(file_size, kMaxPlyHeader)));
 
-    bool ascii = false, have_format = false;
+    // Every line is checked whole, word by word: OpenMesh's own header parser loops forever on
+    // a "format" line with trailing bytes ("Unsupported keyword : format", found by tests/fuzz).
+    bool ascii = false, have_format = false, have_vertex = false;
     std::vector<Element> elements;
     for (size_t i = 1; i < lines.size(); ++i) {
-        std::istringstream ls(lines[i]);
-        std::string key;
-        ls >> key;
         const std::string at = fmt::format("header line {}", i + 1);
-        if (key.empty() || key == "comment" || key == "obj_info") continue;
+        for (unsigned char c : lines[i])
+            if ((c < 0x20 && c != '\t') || c > 0x7e)
+                fail(fmt::format("{}: a byte 0x{:02x} that is not printable ASCII: the header is "
+                                 "damaged",
+                                 at, (unsigned)c));
+        std::istringstream ls(lines[i]);
+        std::vector<std::string> words;
+        for (std::string w; ls >> w;)
+            words.push_back(w);
+        if (words.empty() || words[0] == "comment" || words[0] == "obj_info") continue;
+        const std::string& key = words[0];
         if (key == "format") {
-            std::string f;
-            ls >> f;
-            if (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian")
-                fail(fmt::format("{}: unknown format '{}'", at, f));
-            ascii = f == "ascii";
+            if (have_format) fail(fmt::format("{}: a second 'format' line", at));
+            if (words.size() != 3 ||
+                (words[1] != "ascii" && words[1] != "binary_little_endian" &&
+                 words[1] != "binary_big_endian") ||
+                words[2] != "1.0")
+                fail(fmt::format("{}: expected 'format ascii|binary_little_endian|"
+                                 "binary_big_endian 1.0', got '{}'",
+                                 at, lines[i]));
+            ascii = words[1] == "ascii";
             have_format = true;
         } else if (key == "element") {
-            Element e;
-            std::string count;
-            ls >> e.name >> count;
-            if (e.name.empty() || count.empty() ||
-                count.find_first_not_of("0123456789") != std::string::npos || count.size() > 12)
+            if (words.size() != 3 || words[2].find_first_not_of("0123456789") != std::string::npos ||
+                words[2].size() > 12)
                 fail(fmt::format("{}: expected 'element NAME COUNT', got '{}'", at, lines[i]));
-            e.count = std::stoull(count);
+            Element e;
+            e.name = words[1];
+            e.count = std::stoull(words[2]);
+            have_vertex = have_vertex || e.name == "vertex";
             elements.push_back(e);
         } else if (key == "property") {
             if (elements.empty()) fail(fmt::format("{}: a property before any element", at));
-            std::string type, a, b;
-            ls >> type;
             size_t bytes;
-            if (type == "list") {
-                ls >> a >> b; // count type, item type
-                bytes = scalar_bytes(a);
-                if (!bytes || !scalar_bytes(b))
+            if (words.size() == 5 && words[1] == "list") { // count type, item type, name
+                bytes = scalar_bytes(words[2]);
+                if (!bytes || !scalar_bytes(words[3]))
                     fail(fmt::format("{}: unknown list types in '{}'", at, lines[i]));
+            } else if (words.size() == 3) {
+                bytes = scalar_bytes(words[1]);
+                if (!bytes) fail(fmt::format("{}: unknown property type '{}'", at, words[1]));
             } else {
-                bytes = scalar_bytes(type);
-                if (!bytes) fail(fmt::format("{}: unknown property type '{}'", at, type));
+                fail(fmt::format("{}: expected 'property TYPE NAME' or 'property list "
+                                 "COUNT_TYPE ITEM_TYPE NAME', got '{}'",
+                                 at, lines[i]));
             }
             elements.back().min_bytes += bytes;
             elements.back().properties += 1;
@@ -112,6 +126,7 @@ void check_ply_header(const std::string& path, const SourceLoc& where) {
         }
     }
     if (!have_format) fail("the header has no 'format' line");
+    if (!have_vertex) fail("the header declares no 'element vertex'");
 
     // What the declared elements need at the least, against what follows the header.
     const uint64_t body = file_size > header_end ? file_size - header_end : 0;

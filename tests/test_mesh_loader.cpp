@@ -209,6 +209,25 @@ TEST_CASE("PLY headers that do not end, or promise more than the file holds, are
     std::string bad_count = "ply\nformat ascii 1.0\nelement vertex -3\nend_header\n";
     CHECK_THAT(error_within(dir.write("count.ply", bad_count), 30),
                Catch::Contains("header line 3: expected 'element NAME COUNT'"));
+    // Found by tests/fuzz: OpenMesh loops forever on a format line with more after it, and on
+    // control bytes inside the header; each line is now checked whole.
+    std::string trailing = header;
+    trailing.replace(trailing.find("1.0\n"), 4, "1.0 extra\n");
+    CHECK_THAT(error_within(dir.write("trailing.ply", trailing + std::string(200, '\0')), 30),
+               Catch::Contains("header line 2: expected 'format ascii|binary_little_endian|"
+                               "binary_big_endian 1.0'"));
+    const std::string control = std::string("ply\nformat ascii pl\x03", 21) +
+                                std::string(8, '\0') + " element face\nend_header\n0 0 0\n";
+    CHECK_THAT(error_within(dir.write("control.ply", control), 30),
+               Catch::Contains("header line 2: a byte 0x03 that is not printable ASCII"));
+    CHECK_THAT(error_within(dir.write("novertex.ply", "ply\nformat ascii 1.0\nelement face 0\n"
+                                                      "end_header\n"),
+                            30),
+               Catch::Contains("the header declares no 'element vertex'"));
+    CHECK_THAT(error_within(dir.write("prop.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"
+                                                  "property float\nend_header\n0\n"),
+                            30),
+               Catch::Contains("header line 4: expected 'property TYPE NAME'"));
 }
 
 TEST_CASE("OBJ: polygons triangulated, vertices split where texture coordinates differ", "[mesh]") {
