@@ -72,6 +72,10 @@ const BadScene kCorpus[] = {
      "the transform at ObjectInstance is singular", 5, 1},
     {"ObjectBegin \"a\"", "ObjectBegin is only allowed after WorldBegin", 1, 1},
     {"Include \"no/such/file.pbrt\"", "cannot open included file", 1, 9},
+    // Only regular files: /dev/zero never ends, a directory reads as nothing (issue 13).
+    {"Include \"/dev/zero\"", "cannot open included file '/dev/zero' (expected a readable "
+                              "regular file)", 1, 9},
+    {"Include \"/\"", "cannot open included file '/' (expected a readable regular file)", 1, 9},
     {"Rotate 30 0 0 0", "Rotate needs a non-zero axis", 1, 1},
     {"LookAt 1 1 1  1 1 1  0 1 0", "LookAt is degenerate", 1, 1},
     {"LookAt 1 2 3 4 5 6 7 8",
