@@ -153,6 +153,11 @@ if(CLANG_EXECUTABLE)
              COMMAND ${CLANG_EXECUTABLE} -x cl -cl-std=CL1.2 -Xclang -finclude-default-header
                      -fsyntax-only -Wall -Wextra -Werror -I${CMAKE_BINARY_DIR}/layers/kernels ${cl})
   endforeach()
+  # The chains as built for devices without 64-bit atomics (mlt_chain.h, MLT_SPLIT_ATOMICS).
+  add_test(NAME clang_cl_pssmlt_split32
+           COMMAND ${CLANG_EXECUTABLE} -x cl -cl-std=CL1.2 -Xclang -finclude-default-header
+                   -fsyntax-only -Wall -Wextra -Werror -DMLT_SPLIT_ATOMICS=1
+                   -I${CMAKE_BINARY_DIR}/layers/kernels ${CMAKE_SOURCE_DIR}/kernels/pssmlt.cl)
 else()
   message(WARNING "clang not found: the OpenCL front-end warning tests are skipped")
 endif()

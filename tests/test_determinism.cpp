@@ -57,3 +57,36 @@ TEST_CASE("same seed: bit-identical images, also with 1 and 2 PoCL threads", "[d
         CHECK_FALSE(same_bits(a, d));
     }
 }
+
+TEST_CASE("the 32-bit carry fallback gives films bit-identical to int64 atomics", "[determinism]") {
+    // Issue 14: devices without cl_khr_int64_base_atomics add each 64-bit splat with two 32-bit
+    // atomic adds and a carry (mlt_chain.h). MLTEDIT_ATOMICS=split32 forces that path on PoCL.
+    // The mean and the batch-means variance are both functions of the films, so equal EXR data
+    // means equal films; rerender covers steps 1 and 2 of ours.
+    for (const std::string integrator : {"pssmlt", "difference"}) {
+        INFO(integrator);
+        test::TempDir dir;
+        Image a = render(dir, "a.exr", "MLTEDIT_ATOMICS=int64", 7, integrator);
+        Image b = render(dir, "b.exr", "MLTEDIT_ATOMICS=split32 POCL_MAX_PTHREAD_COUNT=1", 7,
+                         integrator);
+        CHECK(a.metadata.at("mltedit:film_atomics") == "int64");
+        CHECK(b.metadata.at("mltedit:film_atomics") == "split32");
+        CHECK(same_bits(a, b)); // with one PoCL thread against two: thread count changes nothing
+    }
+    test::TempDir dir;
+    const std::string cmd = "rerender " MLTEDIT_SOURCE_DIR "/scenes/cornell-box/scene.pbrt --edit "
+                            MLTEDIT_SOURCE_DIR "/scenes/cornell-box/edits/tallbox-gold.pbrt "
+                            "--resolution 24x16 --source-spp 8 --spp 16 --chains 128 "
+                            "--bootstrap 4000 -q -o ";
+    test::CliResult r1 = test::run_mltedit(cmd + dir.str("int64.exr"), "MLTEDIT_ATOMICS=int64");
+    test::CliResult r2 = test::run_mltedit(cmd + dir.str("split.exr"), "MLTEDIT_ATOMICS=split32");
+    INFO(r1.output << r2.output);
+    REQUIRE(r1.status == 0);
+    REQUIRE(r2.status == 0);
+    CHECK(same_bits(read_exr(dir.str("int64.exr")), read_exr(dir.str("split.exr"))));
+    // A bad value is refused, naming the variable.
+    test::CliResult bad = test::run_mltedit(cmd + dir.str("bad.exr"), "MLTEDIT_ATOMICS=int128");
+    CHECK(bad.status != 0);
+    CHECK_THAT(bad.output, Catch::Contains("MLTEDIT_ATOMICS=int128: expected auto, int64 or "
+                                           "split32"));
+}

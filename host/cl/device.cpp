@@ -96,6 +96,7 @@ std::vector<DeviceEntry> list_devices() {
             e.platform_name = trim(p.getInfo<CL_PLATFORM_NAME>());
             e.device_name = trim(d.getInfo<CL_DEVICE_NAME>());
             e.device_version = trim(d.getInfo<CL_DEVICE_VERSION>());
+            e.c_version = trim(d.getInfo<CL_DEVICE_OPENCL_C_VERSION>());
             e.driver_version = trim(d.getInfo<CL_DRIVER_VERSION>());
             e.is_cpu = (d.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_CPU) != 0;
             e.compute_units = d.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>();

@@ -25,6 +25,7 @@ struct DeviceEntry {
     std::string platform_name;
     std::string device_name;
     std::string device_version;
+    std::string c_version; // CL_DEVICE_OPENCL_C_VERSION, e.g. "OpenCL C 1.2 pocl"
     std::string driver_version;
     bool is_cpu = false;
     unsigned compute_units = 0;

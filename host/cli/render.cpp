@@ -83,6 +83,7 @@ void add_render_metadata(const RenderCli& c, const RenderedImage& img, const Hos
     md["mltedit:maxdepth"] = std::to_string(host.info.max_depth);
     md["mltedit:russian_roulette"] = russian_roulette(c.o, c.integrator != "path") ? "on" : "off";
     md["mltedit:device"] = device.description();
+    md["mltedit:film_atomics"] = film_atomics_name(film_atomics(device)); // same bits either way
     md["mltedit:render_seconds"] = fmt::format("{:.3f}", img.seconds);
     md["mltedit:scene"] = source.path;
     if (!c.edit.empty()) md["mltedit:edit"] = c.edit;
@@ -108,7 +109,9 @@ int run_render(const RenderCli& c) {
 
     Device device(c.o.device);
     ProgramBuildStats build;
-    cl::Program program = build_kernel_program(device, &build);
+    // Only the kernels of this integrator (issue 14).
+    cl::Program program = build_kernel_program(
+        device, {c.integrator == "path" ? "path_tracer.cl" : "pssmlt.cl"}, &build);
     if (!c.o.quiet)
         fmt::print(stderr, "device: {}\nkernels: {} in {:.2f} s\n", device.description(),
                    build.cache_hit ? "loaded from cache" : "compiled", build.seconds);

@@ -173,6 +173,7 @@ void add_run_metadata(const RerenderCli& c, double n1, double n2, const EditedSc
     md["mltedit:scene"] = e.s.path;
     md["mltedit:edit"] = c.edit;
     md["mltedit:device"] = device.description();
+    md["mltedit:film_atomics"] = film_atomics_name(film_atomics(device)); // same bits either way
 }
 
 // An edit that changes no material: the source image itself.
@@ -196,7 +197,10 @@ int run_rerender(const RerenderCli& c) {
 
     Device device(o.device);
     ProgramBuildStats build;
-    cl::Program program = build_kernel_program(device, &build);
+    // Only the kernels this run needs (issue 14); the path tracer for a source to render.
+    std::vector<std::string> kernel_files = method.kernel_files;
+    if (c.source.empty()) kernel_files.push_back("path_tracer.cl");
+    cl::Program program = build_kernel_program(device, kernel_files, &build);
     if (!o.quiet)
         fmt::print(stderr, "device: {}\nkernels: {} in {:.2f} s\nedit: {}\n", device.description(),
                    build.cache_hit ? "loaded from cache" : "compiled", build.seconds,

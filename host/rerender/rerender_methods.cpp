@@ -10,12 +10,13 @@ const std::vector<RerenderMethodInfo>& rerender_methods() {
     using S = MethodScenes;
     static const std::vector<RerenderMethodInfo> methods = {
         {RerenderMethod::Ours, "ours", "the paper's method", S::SourceAndTarget, true,
-         rerender_ours},
+         rerender_ours, {"pssmlt.cl", "nlmeans.cl"}},
         {RerenderMethod::Rjn16, "rjn16", "image-space control variates with independent samples",
-         S::SourceAndTarget, false, rerender_rjn16},
+         S::SourceAndTarget, false, rerender_rjn16, {"rjn16.cl", "nlmeans.cl"}},
         {RerenderMethod::Rjn16Mlt, "rjn16-mlt", "the paper's baseline", S::SourceAndTarget, false,
-         rerender_rjn16_mlt},
-        {RerenderMethod::Pssmlt, "pssmlt", "T from scratch", S::TargetOnly, false, rerender_pssmlt},
+         rerender_rjn16_mlt, {"pssmlt.cl", "nlmeans.cl"}},
+        {RerenderMethod::Pssmlt, "pssmlt", "T from scratch", S::TargetOnly, false, rerender_pssmlt,
+         {"pssmlt.cl", "nlmeans.cl"}},
     };
     return methods;
 }

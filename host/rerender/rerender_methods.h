@@ -36,6 +36,7 @@ struct RerenderMethodInfo {
     MethodScenes scenes;
     bool needs_n1; // refuses N1 = 0: step 2's importance needs the step-1 difference image
     RerenderFn run;
+    std::vector<std::string> kernel_files; // the kernels/*.cl it runs (the blend's NL-means too)
 };
 
 // Every method, in the order the CLI lists them.

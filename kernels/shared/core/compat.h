@@ -9,7 +9,9 @@
 
 #ifdef __OPENCL_C_VERSION__
 // ----------------------------------------------------------------------------- OpenCL C 1.2
+#ifndef MLT_SPLIT_ATOMICS
 #pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
+#endif
 #define MLT_FN inline
 #define MLT_GLOBAL __global
 #define MLT_CONSTANT __constant

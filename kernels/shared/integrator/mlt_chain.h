@@ -85,13 +85,41 @@ MLT_FN long mlt_fixed(float v, float scale, float bound, uint* clamped) {
 }
 
 #ifdef __OPENCL_C_VERSION__
+// *p += v on a 64-bit fixed-point film entry, exact modulo 2^64 either way (issue 14):
+// - with cl_khr_int64_base_atomics, one atom_add;
+// - without it (the host builds with -DMLT_SPLIT_ATOMICS: rusticl, several GPUs), two 32-bit
+//   atomic adds. The low word's add returns its old value, from which the carry out of it
+//   follows (old + lo wraps iff old + lo < old); the high word gets hi + carry. Over any set of
+//   adds in any order the low word wraps exactly floor((L0 + sum lo) / 2^32) times, so the high
+//   word ends at H0 + sum hi + that count: the same 64 bits as the int64 path, hence the same
+//   image. The two words are not updated together, so the entry is only read after the kernel
+//   (the films are). The words' order is the device's byte order (__ENDIAN_LITTLE__).
+MLT_FN void mlt_atomic_add64(__global long* p, long v) {
+#ifdef MLT_SPLIT_ATOMICS
+    __global uint* w = (__global uint*)p;
+#ifdef __ENDIAN_LITTLE__
+    __global uint* lo_word = w;
+    __global uint* hi_word = w + 1;
+#else
+    __global uint* lo_word = w + 1;
+    __global uint* hi_word = w;
+#endif
+    const ulong u = (ulong)v;
+    const uint lo = (uint)u, hi = (uint)(u >> 32);
+    const uint old = atomic_add(lo_word, lo);
+    atomic_add(hi_word, hi + (old + lo < old ? 1u : 0u));
+#else
+    atom_add(p, v);
+#endif
+}
+
 // Adds w * v to pixel `pixel` of a 3-channel fixed-point film.
 MLT_FN void mlt_splat3(__global long* film, uint pixel, float3 v, float w, const MltParams* p,
                        uint* clamped) {
     __global long* f = film + (size_t)pixel * 3u;
-    atom_add(f + 0, mlt_fixed(v.x * w, p->fixed_scale, p->splat_bound, clamped));
-    atom_add(f + 1, mlt_fixed(v.y * w, p->fixed_scale, p->splat_bound, clamped));
-    atom_add(f + 2, mlt_fixed(v.z * w, p->fixed_scale, p->splat_bound, clamped));
+    mlt_atomic_add64(f + 0, mlt_fixed(v.x * w, p->fixed_scale, p->splat_bound, clamped));
+    mlt_atomic_add64(f + 1, mlt_fixed(v.y * w, p->fixed_scale, p->splat_bound, clamped));
+    mlt_atomic_add64(f + 2, mlt_fixed(v.z * w, p->fixed_scale, p->splat_bound, clamped));
 }
 
 // Adds the second moments of one splat (film-A value x, film-B value y, weight w) to the moments
@@ -104,16 +132,16 @@ MLT_FN void mlt_splat_moments(__global long* film, uint pixel, float3 x, float3 
     x = fmin(fmax(x, (float3)(-b)), (float3)(b));
     y = fmin(fmax(y, (float3)(-b)), (float3)(b));
     float3 xx = x * x * w, yy = y * y * w, xy = x * y * w;
-    atom_add(f + 0, (long)rint(w * s));
-    atom_add(f + 1, (long)rint(xx.x * s));
-    atom_add(f + 2, (long)rint(xx.y * s));
-    atom_add(f + 3, (long)rint(xx.z * s));
-    atom_add(f + 4, (long)rint(yy.x * s));
-    atom_add(f + 5, (long)rint(yy.y * s));
-    atom_add(f + 6, (long)rint(yy.z * s));
-    atom_add(f + 7, (long)rint(xy.x * s));
-    atom_add(f + 8, (long)rint(xy.y * s));
-    atom_add(f + 9, (long)rint(xy.z * s));
+    mlt_atomic_add64(f + 0, (long)rint(w * s));
+    mlt_atomic_add64(f + 1, (long)rint(xx.x * s));
+    mlt_atomic_add64(f + 2, (long)rint(xx.y * s));
+    mlt_atomic_add64(f + 3, (long)rint(xx.z * s));
+    mlt_atomic_add64(f + 4, (long)rint(yy.x * s));
+    mlt_atomic_add64(f + 5, (long)rint(yy.y * s));
+    mlt_atomic_add64(f + 6, (long)rint(yy.z * s));
+    mlt_atomic_add64(f + 7, (long)rint(xy.x * s));
+    mlt_atomic_add64(f + 8, (long)rint(xy.y * s));
+    mlt_atomic_add64(f + 9, (long)rint(xy.z * s));
 }
 #endif
 
