@@ -138,9 +138,10 @@ foreach(src ${TEST_SOURCES})
   add_dependencies(${name} mltedit)
   add_test(NAME ${name} COMMAND ${name})
   # Tests write only to temporary folders: mltedit's kernel and source caches and PoCL's own
-  # kernel cache too.
+  # kernel cache too. RUSTICL_ENABLE shows Mesa's rusticl device to test_devices (the default
+  # device stays PoCL's), and Mesa's shader cache goes to the scratch folder with the others.
   set_tests_properties(${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
-                       "MLTEDIT_CACHE_DIR=${MLTEDIT_TEST_CACHE};POCL_CACHE_DIR=${MLTEDIT_TEST_CACHE}/pocl")
+                       "MLTEDIT_CACHE_DIR=${MLTEDIT_TEST_CACHE};POCL_CACHE_DIR=${MLTEDIT_TEST_CACHE}/pocl;RUSTICL_ENABLE=llvmpipe;MESA_SHADER_CACHE_DIR=${MLTEDIT_TEST_CACHE}/mesa")
 endforeach()
 
 # Every kernel file passes clang's OpenCL C 1.2 front end with warnings as errors (STYLE.md §4).

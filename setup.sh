@@ -11,9 +11,11 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-PACKAGES=(cmake make g++ clang libclang-rt-14-dev pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers
-          opencl-clhpp-headers clinfo libopenmesh-dev libopenexr-dev libimath-dev catch2 libstb-dev
-          libcli11-dev libfmt-dev python3)
+# mesa-opencl-icd: rusticl, the second OpenCL implementation the tests run on (test_devices);
+# clang and libclang-rt-14-dev: the OpenCL C front-end checks and the fuzzers (tests/fuzz).
+PACKAGES=(cmake make g++ clang libclang-rt-14-dev pkg-config pocl-opencl-icd mesa-opencl-icd
+          ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers clinfo libopenmesh-dev
+          libopenexr-dev libimath-dev catch2 libstb-dev libcli11-dev libfmt-dev python3)
 
 install_missing() {
     local missing=()

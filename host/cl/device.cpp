@@ -104,6 +104,7 @@ std::vector<DeviceEntry> list_devices() {
             e.max_alloc = d.getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>();
             std::string ext = d.getInfo<CL_DEVICE_EXTENSIONS>();
             e.has_int64_atomics = ext.find("cl_khr_int64_base_atomics") != std::string::npos;
+            if (e.device_name.find("llvmpipe") != std::string::npos) e.loop_iteration_limit = 65535;
             out.push_back(e);
         }
     }
@@ -282,6 +283,15 @@ cl::Program Device::build_program(const std::string& source, const std::string& 
     local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (stats) *stats = local;
     return program;
+}
+
+unsigned work_per_invocation(const DeviceEntry& device, unsigned wanted, unsigned max_depth,
+                             unsigned traces) {
+    if (device.loop_iteration_limit == 0) return wanted;
+    const unsigned long long per_unit =
+        1024ull * (unsigned long long)(max_depth + 1) * std::max(1u, traces) + 256;
+    const unsigned long long cap = device.loop_iteration_limit / per_unit;
+    return (unsigned)std::max<unsigned long long>(1, std::min<unsigned long long>(wanted, cap));
 }
 
 } // namespace mltedit

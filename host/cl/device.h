@@ -32,7 +32,20 @@ struct DeviceEntry {
     unsigned long long global_mem = 0;
     unsigned long long max_alloc = 0; // CL_DEVICE_MAX_MEM_ALLOC_SIZE: the largest one buffer
     bool has_int64_atomics = false;
+    // Mesa's llvmpipe (under rusticl or clover) silently ends every loop of a kernel invocation
+    // once 65535 loop iterations have run in it, all loops together (gallivm's loop limiter,
+    // LP_MAX_TGSI_LOOP_ITERATIONS): a chain launch of 256 mutations stopped after about 70, and
+    // the image came out dark (issue 14). 0: no such limit. The drivers size their launches by
+    // work_per_invocation.
+    unsigned loop_iteration_limit = 0;
 };
+
+// At most `wanted` units of work (samples, mutations) per work-item and launch, fewer where the
+// device limits loop iterations: each unit traces `traces` paths of up to max_depth + 1 segments,
+// budgeted at 1024 loop iterations a segment (BVH traversal, leaves, the bounce and dimension
+// loops). Never below 1.
+unsigned work_per_invocation(const DeviceEntry& device, unsigned wanted, unsigned max_depth,
+                             unsigned traces);
 
 // Every device of every platform. Throws OpenClError (with install advice) if there is none.
 std::vector<DeviceEntry> list_devices();

@@ -110,7 +110,11 @@ RenderedImage render_path_traced(Device& device, const cl::Program& program,
         .done();
     int per_pass = options.samples_per_pass > 0
                        ? options.samples_per_pass
-                       : (int)std::clamp<size_t>((1u << 20) / std::max<size_t>(pixels, 1), 1, 64);
+                       : (int)work_per_invocation(
+                             device.entry(),
+                             (unsigned)std::clamp<size_t>((1u << 20) / std::max<size_t>(pixels, 1),
+                                                          1, 64),
+                             scene.info.max_depth, 1);
     img.seconds = run_passes(device, k, args, pass_arg, pixels, options.spp, per_pass, options.seed,
                              options.russian_roulette, "render", options.quiet);
     img.paths = (uint64_t)pixels * (uint64_t)options.spp;

@@ -301,7 +301,9 @@ void ChainRun::run() {
         .buffer<uint32_t>(buf.visits)
         .buffer<cl_long>(buf.moments)
         .done();
-    uint32_t per_launch = std::max<uint32_t>(1, (1u << 20) / (uint32_t)chains);
+    uint32_t per_launch = work_per_invocation(
+        device.entry(), std::max<uint32_t>(1, (1u << 20) / (uint32_t)chains), scene.info.max_depth,
+        1);
     Progress progress("mlt", o.quiet);
     // Burn-in first (splat = 0): the chains move from their bootstrap starts, nothing is splatted.
     const uint32_t all = o.burnin + mpc;

@@ -68,7 +68,9 @@ Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
         args.buffer<cl_float4>(acc[i]);
     args.done();
     // Half the paths of a path-tracing pass per launch: every sample is two traces.
-    int per_pass = (int)std::clamp<size_t>((1u << 19) / std::max<size_t>(pixels, 1), 1, 64);
+    int per_pass = (int)work_per_invocation(
+        device.entry(), (unsigned)std::clamp<size_t>((1u << 19) / std::max<size_t>(pixels, 1), 1, 64),
+        scene.info.max_depth, 2);
     Rjn16Samples out;
     out.seconds =
         run_passes(device, k, args, pass_arg, pixels, spp, per_pass, seed, russian_roulette, "rjn16",
