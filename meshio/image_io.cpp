@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cctype>
+#include <filesystem>
 #include <optional>
 #include <set>
 
@@ -162,11 +163,15 @@ Image read_exr(const std::string& path) {
     }
 }
 
-Image read_image_file(const std::string& path) {
-    std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
+std::string lower_extension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
     for (char& c : ext)
         c = (char)std::tolower((unsigned char)c);
-    return ext == ".pfm" ? read_pfm(path) : read_exr(path);
+    return ext;
+}
+
+Image read_image_file(const std::string& path) {
+    return lower_extension(path) == ".pfm" ? read_pfm(path) : read_exr(path);
 }
 
 } // namespace mltedit

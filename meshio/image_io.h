@@ -51,6 +51,9 @@ Image read_exr(const std::string& path);
 // commands that take images (--source, diff).
 Image read_image_file(const std::string& path);
 
+// The extension of `path`, lower case, with its dot ("" when none).
+std::string lower_extension(const std::string& path);
+
 // The sRGB transfer function (IEC 61966-2-1) of a linear value clamped to [0, 1]; NaN gives 0.
 float srgb_encode(float linear);
 // Its inverse, for a value in [0, 1] (8- and 16-bit images).

@@ -73,13 +73,6 @@ void read_exr_image(const std::string& path, const SourceLoc& where, const std::
 
 } // namespace
 
-std::string lower_extension(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return (char)std::tolower(c); });
-    return ext;
-}
-
 void read_rgb_file(const std::string& path, const SourceLoc& where, const std::string& what,
                    ImageEncoding encoding, RgbFile& image) {
     const std::string ext = lower_extension(path);

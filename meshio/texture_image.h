@@ -8,6 +8,7 @@
 // Negative and non-finite values become 0.
 #pragma once
 
+#include "meshio/image_io.h" // lower_extension
 #include "meshio/scene_desc.h"
 
 #include <memory>
@@ -32,9 +33,6 @@ struct RgbFile {
 // "the environment map") and the file. The callers check the extension list they accept first.
 void read_rgb_file(const std::string& path, const SourceLoc& where, const std::string& what,
                    ImageEncoding encoding, RgbFile& image);
-
-// The extension of `path`, lower case, with its dot ("" when none).
-std::string lower_extension(const std::string& path);
 
 // Loads `path`; `mean_channels` (float textures) stores the mean of r, g, b in all three. Throws
 // SceneError at `where` when the file is missing, unreadable or of an unknown format.
