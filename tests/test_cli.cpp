@@ -69,7 +69,7 @@ TEST_CASE("a preview that cannot be written fails the run and leaves neither fil
     // and the EXR kept. MLTEDIT_FAULT_PNG_BYTES stops the PNG write as a full disk would.
     test::TempDir dir;
     fs::create_directories(dir.str("out"));
-    for (const std::string cmd :
+    for (const std::string& cmd :
          {"render " + kBox + " --resolution 16x16 --spp 2",
           "render " + kBox + " --resolution 16x16 --spp 2 --integrator difference --edit " +
               MLTEDIT_SOURCE_DIR "/scenes/cornell-box/edits/tallbox-gold.pbrt"}) {
