@@ -53,8 +53,15 @@ cl::Program build_kernel_program(Device& device, const std::vector<std::string>&
 void run_kernel_1d(Device& device, cl::Kernel& kernel, size_t n) {
     size_t global = (n + 63) / 64 * 64;
     try {
-        device.queue().enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(global),
-                                            cl::NullRange);
+        // A fixed work-group size of 64 where the kernel allows it. Left to the implementation,
+        // PoCL picks one from the global size's divisors and compiles the kernel anew, 0.5-5 s,
+        // for each new choice: a bootstrap of another size, or a time budget's first launch,
+        // would pay for a compile. Every kernel's work-items are independent, so the size does
+        // not change a bit of the result.
+        const size_t wg =
+            kernel.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(device.entry().device);
+        const cl::NDRange local = wg >= 64 ? cl::NDRange(64) : cl::NullRange;
+        device.queue().enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(global), local);
         device.queue().finish();
     } catch (const cl::Error& e) {
         std::string name = "?";

@@ -65,6 +65,21 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
     sub.add_flag(
         "--half", o.half,
         "Write the EXR's channels as 16-bit half floats (half the size, 11-bit precision)");
+    sub.add_option("--time", o.time_budget,
+                   "Sampling time budget in seconds: stop there (--spp, if given, is then the "
+                   "most it renders). Counts from the first sample: loading, kernel build and "
+                   "upload come before it. Not bit-reproducible: the samples reached depend on "
+                   "the machine, and are recorded in the EXR")
+        ->check(finite_number(false));
+    sub.add_option("--progressive", o.progressive,
+                   "Every SECONDS, write the estimate so far (EXR and PNG, atomically): a valid "
+                   "estimate at each write, the final image at the end")
+        ->check(finite_number(false));
+}
+
+int sample_ceiling(const CommonOptions& o, int scene_spp) {
+    if (o.spp > 0) return o.spp;
+    return o.time_budget > 0 ? kTimedSampleCeiling : scene_spp;
 }
 
 void add_mlt_options(CLI::App& sub, MltOptions& o) {

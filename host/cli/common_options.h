@@ -31,7 +31,17 @@ struct CommonOptions {
     bool lenient = false;
     bool half = false; // write the EXR channels as 16-bit half floats
     std::string rr = "auto"; // --rr: auto, on or off (russian_roulette)
+    double time_budget = 0;  // --time: seconds of sampling, 0 = none (sampling_control.h)
+    double progressive = 0;  // --progressive: seconds between snapshots, 0 = none
 };
+
+// The samples per pixel of a run under --time without --spp: a ceiling it does not reach in
+// practice (65536 mutations or samples per pixel).
+constexpr int kTimedSampleCeiling = 65536;
+
+// The samples per pixel to render: --spp, else (under --time) kTimedSampleCeiling, else the
+// scene's pixelsamples.
+int sample_ceiling(const CommonOptions& o, int scene_spp);
 
 // Whether --rr turns Russian roulette on for the Metropolis chains (chain) or for independent-
 // sample path tracing (!chain): auto means on for path tracing, off for the chains.

@@ -10,6 +10,7 @@
 #include "host/cl/kernel_program.h"
 #include "host/render/path_tracer.h"
 #include "host/render/pssmlt.h"
+#include "host/render/sampling_control.h"
 #include "host/upload/scene_hash.h"
 #include "meshio/edit.h"
 
@@ -18,6 +19,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 
 namespace mltedit::cli {
 namespace {
@@ -56,13 +58,17 @@ std::optional<SceneDesc> load_target(const RenderCli& c, const SceneDesc& source
 }
 
 RenderedImage render_image(const RenderCli& c, Device& device, const cl::Program& program,
-                           const DeviceScene& scene, int spp, Image& out) {
+                           const DeviceScene& scene, int spp, SamplingControl* control,
+                           const std::function<void(const RenderedImage&)>& on_snapshot,
+                           Image& out) {
     if (c.integrator == "path") {
         PathTraceOptions pt;
         pt.spp = spp;
         pt.seed = c.o.seed;
         pt.quiet = c.o.quiet;
         pt.russian_roulette = russian_roulette(c.o, false);
+        pt.control = control;
+        pt.on_snapshot = on_snapshot;
         return render_path_traced(device, program, scene, pt);
     }
     MltOptions mo = c.mlt;
@@ -71,7 +77,11 @@ RenderedImage render_image(const RenderCli& c, Device& device, const cl::Program
     mo.seed = c.o.seed;
     mo.quiet = c.o.quiet;
     mo.russian_roulette = russian_roulette(c.o, true);
-    return render_mlt_image(device, program, scene, mo, out.metadata);
+    mo.control = control;
+    // Under a time budget the pool must not eat the budget (quick_bootstrap_count).
+    if (c.o.time_budget > 0 && mo.bootstrap <= 0)
+        mo.bootstrap = quick_bootstrap_count(scene.info.width * scene.info.height);
+    return render_mlt_image(device, program, scene, mo, out.metadata, on_snapshot);
 }
 
 void add_render_metadata(const RenderCli& c, const RenderedImage& img, const HostScene& host,
@@ -117,29 +127,49 @@ int run_render(const RenderCli& c) {
                    build.cache_hit ? "loaded from cache" : "compiled", build.seconds);
     DeviceScene dscene = upload_scene(device, host);
 
+    // The EXR and its preview, written together or not at all (OutputSet): the final image, and
+    // with --progressive each snapshot before it (metadata mltedit:snapshot).
+    auto write_outputs = [&](const RenderedImage& img, Image out, int snapshot) {
+        out.width = img.width;
+        out.height = img.height;
+        out.layers.push_back({"", img.mean});
+        out.layers.push_back({"variance", img.variance});
+        add_render_metadata(c, img, host, device, source, out);
+        if (snapshot > 0) out.metadata["mltedit:snapshot"] = std::to_string(snapshot);
+        if (c.o.time_budget > 0)
+            out.metadata["mltedit:time_budget"] = fmt::format("{:g}", c.o.time_budget);
+        out.half = c.o.half;
+        if (snapshot == 0) warn_unrepresentable(out, exr);
+        OutputSet outputs;
+        write_exr(exr, out, &outputs);
+        std::string png = png_path_for(exr);
+        if (difference)
+            write_png_diverging(png, img.mean, img.width, img.height, diverging_scale(img.mean),
+                                &outputs);
+        else
+            write_png_srgb(png, img.mean, img.width, img.height, &outputs);
+        outputs.commit_all();
+    };
     Image out;
-    RenderedImage img =
-        render_image(c, device, program, dscene, c.o.spp > 0 ? c.o.spp : source.spp, out);
+    // The budget counts from here: the first sample (SamplingControl).
+    SamplingControl control(c.o.time_budget, c.o.progressive);
+    const bool controlled = c.o.time_budget > 0 || c.o.progressive > 0;
+    auto on_snapshot = [&](const RenderedImage& part) {
+        write_outputs(part, Image{}, control.snapshots_taken());
+        if (!c.o.quiet)
+            fmt::print(stderr, "snapshot {}: {} spp written to {}\n", control.snapshots_taken(),
+                       part.spp, exr);
+    };
+    RenderedImage img = render_image(
+        c, device, program, dscene, sample_ceiling(c.o, source.spp),
+        controlled ? &control : nullptr,
+        c.o.progressive > 0 ? std::function<void(const RenderedImage&)>(on_snapshot) : nullptr,
+        out);
     if (img.nonfinite_samples > 0)
         fmt::print(stderr, "warning: {} samples were NaN or infinite and were dropped\n",
                    img.nonfinite_samples);
-    out.width = img.width;
-    out.height = img.height;
-    out.layers.push_back({"", img.mean});
-    out.layers.push_back({"variance", img.variance});
-    add_render_metadata(c, img, host, device, source, out);
-    out.half = c.o.half;
-    warn_unrepresentable(out, exr);
-    // The EXR and its preview appear together or not at all (OutputSet).
-    OutputSet outputs;
-    write_exr(exr, out, &outputs);
+    write_outputs(img, out, 0);
     std::string png = png_path_for(exr);
-    if (difference)
-        write_png_diverging(png, img.mean, img.width, img.height, diverging_scale(img.mean),
-                            &outputs);
-    else
-        write_png_srgb(png, img.mean, img.width, img.height, &outputs);
-    outputs.commit_all();
     if (!c.o.quiet) {
         double total =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

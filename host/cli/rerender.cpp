@@ -7,8 +7,9 @@
 // difference; weights (R,G,B = w_cv, w_reuse, w_rerender); variance (of the final, per channel);
 // importance (the step-2 pixel factor of Q, in all three channels); samples (step-2 chain states
 // per pixel, in all three channels). pssmlt writes the final image and its variance only.
-#include "host/cli/common_options.h"
+#include "host/cli/rerender_cli.h"
 #include "host/cl/kernel_program.h"
+#include "host/render/sampling_control.h"
 #include "host/rerender/rerender_methods.h"
 #include "host/rerender/source_image.h"
 #include "meshio/edit.h"
@@ -20,17 +21,7 @@
 #include <regex>
 
 namespace mltedit::cli {
-namespace {
 
-struct RerenderCli {
-    CommonOptions common;
-    std::string edit, source, split, method = "ours", variance = "batch";
-    int source_spp = 4096;
-    bool force_source = false, no_shortcut = false;
-    MltOptions mlt;
-    NlmOptions nlm;
-    double importance_noise = 0.25;
-};
 
 void add_rerender_options(CLI::App& sub, RerenderCli& c) {
     sub.add_option("--edit", c.edit, "Edit file (or a second scene file) giving T")
@@ -94,6 +85,12 @@ std::pair<double, double> split_of(const RerenderCli& c, const RerenderMethodInf
                                              "image",
                                              method.name));
     if (n1 + n2 <= 0) throw std::runtime_error("--spp must be positive");
+    // Under --time without --spp the split is a ratio: ceilings it does not reach in practice.
+    if (o.time_budget > 0 && o.spp <= 0) {
+        const double scale = kTimedSampleCeiling / (n1 + n2);
+        n1 *= scale;
+        n2 *= scale;
+    }
     return {n1, n2};
 }
 
@@ -144,12 +141,28 @@ std::string take_output(const RerenderOutput& r, Image& out) {
     return summary;
 }
 
-// S, the EXR to write (checked before the edit is read, as it names S's Film), and T.
-struct EditedScene {
-    SceneDesc s, t;
-    std::string exr;
-    std::vector<std::string> edited; // the materials T changes
-};
+// The mutations (samples) per pixel each step reached, as "N1:N2" (mltedit:split under a time
+// budget), from the method's metadata: rjn16 and pssmlt count as one step ("N:0"), rjn16-mlt's
+// chain as step 2 ("0:N").
+std::string reached_split(const RerenderOutput& r) {
+    auto get = [&](const char* key, double fallback) {
+        auto it = r.metadata.find(key);
+        return it == r.metadata.end() ? fallback : std::stod(it->second);
+    };
+    double total = get("mltedit:rjn16_spp", get("mltedit:pssmlt_spp", -1));
+    if (total >= 0) return fmt::format("{:.4g}:0", total);
+    double r1 = get("mltedit:step1_spp", 0), r2 = get("mltedit:step2_spp", 0);
+    return fmt::format("{:.4g}:{:.4g}", r1, r2);
+}
+
+namespace {
+
+// "N1:N2 spp" reached so far, for a snapshot's line.
+std::string reached_summary(const RerenderOutput& r) {
+    return fmt::format("{} spp", reached_split(r));
+}
+
+} // namespace
 
 EditedScene load_edit(const RerenderCli& c) {
     EditedScene e;
@@ -186,6 +199,8 @@ void take_source(const RerenderCli& c, const SourceImage& src, Image& out) {
     out.metadata["mltedit:shortcut"] = "no material differs";
 }
 
+namespace {
+
 int run_rerender(const RerenderCli& c) {
     auto t_start = std::chrono::steady_clock::now();
     const CommonOptions& o = c.common;
@@ -212,6 +227,15 @@ int run_rerender(const RerenderCli& c) {
     out.width = src.width;
     out.height = src.height;
     add_run_metadata(c, n1, n2, e, device, out);
+    const std::string png = png_path_for(e.exr);
+    // The EXR and its preview appear together or not at all (OutputSet): the final image, and
+    // with --progressive each snapshot before it.
+    auto write_outputs = [&](const Image& image) {
+        OutputSet outputs;
+        write_exr(e.exr, image, &outputs);
+        write_png_srgb(png, image.layers[0].rgb, image.width, image.height, &outputs);
+        outputs.commit_all();
+    };
     std::string summary;
     if (e.edited.empty() && !c.no_shortcut) {
         take_source(c, src, out);
@@ -220,23 +244,41 @@ int run_rerender(const RerenderCli& c) {
                              ? prepare_scene(e.s, &e.t, ov)
                              : prepare_scene(e.t, nullptr, ov);
         DeviceScene scene = upload_scene(device, host);
-        summary = take_output(
-            rerender(device, program, scene, src, rerender_options(c, method, n1, n2)), out);
+        RerenderOptions ro = rerender_options(c, method, n1, n2);
+        // The budget counts from here: the first sample (SamplingControl).
+        SamplingControl control(o.time_budget, o.progressive);
+        if (o.time_budget > 0 || o.progressive > 0) ro.control = &control;
+        // Under a time budget the pools must not eat the budget (quick_bootstrap_count).
+        if (o.time_budget > 0 && ro.mlt.bootstrap <= 0)
+            ro.mlt.bootstrap = quick_bootstrap_count(scene.info.width * scene.info.height);
+        if (o.progressive > 0)
+            ro.on_snapshot = [&](const RerenderOutput& part) {
+                Image snap = out;
+                take_output(part, snap);
+                snap.metadata["mltedit:snapshot"] = std::to_string(control.snapshots_taken());
+                snap.half = o.half;
+                write_outputs(snap);
+                if (!o.quiet)
+                    fmt::print(stderr, "snapshot {}: {} written to {}\n",
+                               control.snapshots_taken(), reached_summary(part), e.exr);
+            };
+        RerenderOutput result = rerender(device, program, scene, src, ro);
+        if (o.time_budget > 0) {
+            out.metadata["mltedit:time_budget"] = fmt::format("{:g}", o.time_budget);
+            out.metadata["mltedit:split"] = reached_split(result);
+        }
+        summary = take_output(result, out);
     }
     out.half = o.half;
     warn_unrepresentable(out, e.exr);
-    // The EXR and its preview appear together or not at all (OutputSet).
-    OutputSet outputs;
-    write_exr(e.exr, out, &outputs);
-    std::string png = png_path_for(e.exr);
-    write_png_srgb(png, out.layers[0].rgb, out.width, out.height, &outputs);
-    outputs.commit_all();
+    write_outputs(out);
     if (!o.quiet) {
         double total =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-        fmt::print(stderr, "wrote {} and {} ({}x{}, {} {}:{}{}{}, total {:.2f} s)\n", e.exr, png,
-                   out.width, out.height, c.method, n1, n2, summary.empty() ? "" : "; ", summary,
-                   total);
+        // The split reached (under --time) or the one asked for.
+        fmt::print(stderr, "wrote {} and {} ({}x{}, {} {}{}{}, total {:.2f} s)\n", e.exr, png,
+                   out.width, out.height, c.method, out.metadata["mltedit:split"],
+                   summary.empty() ? "" : "; ", summary, total);
     }
     return 0;
 }

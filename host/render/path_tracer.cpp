@@ -12,25 +12,46 @@
 
 namespace mltedit {
 
-double run_passes(Device& device, cl::Kernel& kernel, KernelArgs& args, size_t pass_arg,
-                  size_t pixels, int spp, int per_pass, uint32_t seed, bool russian_roulette,
-                  const char* label, bool quiet) {
+PassesRun run_passes(Device& device, cl::Kernel& kernel, KernelArgs& args, size_t pass_arg,
+                     size_t pixels, int spp, int per_pass, uint32_t seed, bool russian_roulette,
+                     const char* label, bool quiet, SamplingControl* control,
+                     const std::function<void(int)>& snapshot) {
     Progress progress(label, quiet);
     auto t0 = std::chrono::steady_clock::now();
-    for (int begin = 0; begin < spp; begin += per_pass) {
+    LaunchPacer pacer(control, (uint64_t)per_pass, true);
+    int done = 0;
+    while (uint64_t units = pacer.next((uint64_t)(spp - done))) {
+        auto t_pass = std::chrono::steady_clock::now();
         PtPass pass{};
         pass.seed = seed;
-        pass.sample_begin = (uint)begin;
-        pass.samples = (uint)std::min(per_pass, spp - begin);
+        pass.sample_begin = (uint)done;
+        pass.samples = (uint)units;
         pass.rr = russian_roulette ? 1u : 0u;
         args.reset(pass_arg, pass);
         run_kernel_1d(device, kernel, pixels);
-        int done = begin + (int)pass.samples;
-        progress.update((double)done / spp, fmt::format("{}/{} spp", done, spp));
+        done += (int)units;
+        pacer.launched(units, std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                            t_pass)
+                                  .count());
+        double fraction = (double)done / spp;
+        if (control && control->timed())
+            fraction = std::max(fraction, 1.0 - control->seconds_left() /
+                                                    std::max(1e-9, progress.elapsed() +
+                                                                       control->seconds_left()));
+        progress.update(fraction, control && control->timed()
+                                      ? fmt::format("{} spp", done)
+                                      : fmt::format("{}/{} spp", done, spp));
+        // A snapshot needs two samples per pixel: the variance of one is unknown.
+        if (snapshot && control && done >= 2 && done < spp && control->snapshot_due()) {
+            snapshot(done);
+            control->snapshot_written();
+        }
     }
-    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    PassesRun run;
+    run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    run.spp = done;
     progress.done();
-    return seconds;
+    return run;
 }
 
 namespace {
@@ -115,10 +136,21 @@ RenderedImage render_path_traced(Device& device, const cl::Program& program,
                              (unsigned)std::clamp<size_t>((1u << 20) / std::max<size_t>(pixels, 1),
                                                           1, 64),
                              scene.info.max_depth, 1);
-    img.seconds = run_passes(device, k, args, pass_arg, pixels, options.spp, per_pass, options.seed,
-                             options.russian_roulette, "render", options.quiet);
-    img.paths = (uint64_t)pixels * (uint64_t)options.spp;
-    resolve_pt(device, b, pixels, options.spp, img);
+    auto snapshot = [&](int done) {
+        RenderedImage part = img;
+        part.spp = done;
+        part.paths = (uint64_t)pixels * (uint64_t)done;
+        resolve_pt(device, b, pixels, done, part);
+        options.on_snapshot(part);
+    };
+    PassesRun run = run_passes(device, k, args, pass_arg, pixels, options.spp, per_pass,
+                               options.seed, options.russian_roulette, "render", options.quiet,
+                               options.control,
+                               options.on_snapshot ? std::function<void(int)>(snapshot) : nullptr);
+    img.seconds = run.seconds;
+    img.spp = run.spp;
+    img.paths = (uint64_t)pixels * (uint64_t)run.spp;
+    resolve_pt(device, b, pixels, run.spp, img);
     return img;
 }
 

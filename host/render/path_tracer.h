@@ -3,9 +3,11 @@
 
 #include "host/cl/device.h"
 #include "host/cl/kernel_args.h"
+#include "host/render/sampling_control.h"
 #include "host/upload/scene_setup.h"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace mltedit {
@@ -20,6 +22,11 @@ struct PathTraceOptions {
     // Russian roulette (kernels/shared/integrator/path_sampler.h): on by default for path
     // tracing from scratch, as in pbrt-v4 and Mitsuba; --rr off turns it off.
     bool russian_roulette = true;
+    // A time budget, snapshots or cancellation (sampling_control.h); null: spp samples, in passes
+    // of samples_per_pass. With a timed control, spp is the most it renders.
+    SamplingControl* control = nullptr;
+    // Called with the image so far (a valid estimate of its spp) when a snapshot is due.
+    std::function<void(const struct RenderedImage&)> on_snapshot;
 };
 
 struct RenderedImage {
@@ -38,13 +45,21 @@ struct RenderedImage {
 RenderedImage render_path_traced(Device& device, const cl::Program& program,
                                  const DeviceScene& scene, const PathTraceOptions& options);
 
+// What a pass loop did: its wall time and the samples per pixel it rendered (spp, or fewer when
+// a control's deadline or cancellation stopped it).
+struct PassesRun {
+    double seconds = 0;
+    int spp = 0;
+};
+
 // The pass loop of the independent-sample kernels (render_pt, render_rjn16): launches `kernel`
 // over `pixels` work-items in passes of at most `per_pass` samples per pixel until `spp` are
 // done, re-setting the PtPass argument at `pass_arg` (seed, first sample, count, Russian
-// roulette) each time, with a progress line "label: ... done/spp spp". Returns the passes' wall
-// time in seconds.
-double run_passes(Device& device, cl::Kernel& kernel, KernelArgs& args, size_t pass_arg,
-                  size_t pixels, int spp, int per_pass, uint32_t seed, bool russian_roulette,
-                  const char* label, bool quiet);
+// roulette) each time, with a progress line "label: ... done/spp spp". With a control, passes
+// are sized by its LaunchPacer and `snapshot(done)` is called whenever a snapshot is due.
+PassesRun run_passes(Device& device, cl::Kernel& kernel, KernelArgs& args, size_t pass_arg,
+                     size_t pixels, int spp, int per_pass, uint32_t seed, bool russian_roulette,
+                     const char* label, bool quiet, SamplingControl* control = nullptr,
+                     const std::function<void(int)>& snapshot = {});
 
 } // namespace mltedit

@@ -47,6 +47,10 @@ int default_bootstrap_count(uint32_t pixels) {
     return (int)std::min<uint64_t>(1u << 30, std::max<uint64_t>(100000, 4ull * pixels));
 }
 
+int quick_bootstrap_count(uint32_t pixels) {
+    return std::min(default_bootstrap_count(pixels), (int)std::max<uint32_t>(16384, pixels / 2));
+}
+
 double MltResult::b_relative_error() const {
     if (b_relvar.empty()) return 0;
     double sum = 0;
@@ -88,15 +92,19 @@ struct ChainRun {
     void allocate();
     void bootstrap();
     void run();
-    MltResult resolve();
+    // The result after `splat_mutations` mutations per chain (those after the burn-in): the
+    // films and b-hat_k as they stand, a valid estimate at any launch boundary.
+    MltResult resolve(uint32_t splat_mutations);
+
+    uint32_t splatted = 0; // mutations per chain run after the burn-in
 
   private:
     void fill_params();
     std::vector<uint32_t> choose_starts(const std::vector<float>& pool);
     void init_chains();
-    void estimate_b(const std::vector<uint32_t>& counts);
-    void resolve_films(const std::vector<uint32_t>& counts);
-    void resolve_moments();
+    void estimate_b(const std::vector<uint32_t>& counts, MltResult& r);
+    void resolve_films(const std::vector<uint32_t>& counts, MltResult& r);
+    void resolve_moments(MltResult& r);
 };
 
 // Checks the options and sizes the run: chains, mutations per chain, bootstrap pool.
@@ -117,7 +125,10 @@ void ChainRun::plan() {
         throw std::invalid_argument(
             fmt::format("--chains {} is not a multiple of --batches {}", chains, K));
     cpb = (uint32_t)(chains / K);
-    mpc = (uint32_t)std::ceil(total / chains);
+    const double stream_limit = std::floor(4294967295.0 / (2.0 * dims + 4));
+    // Under a time budget spp is a ceiling: one the streams cannot hold is lowered to theirs.
+    const double planned = std::ceil(total / chains);
+    mpc = (uint32_t)(o.control && o.control->timed() ? std::min(planned, stream_limit) : planned);
     if ((double)mpc * (2.0 * dims + 4) >= 4294967296.0)
         throw std::invalid_argument(fmt::format(
             "{} mutations per chain exceed one chain's random stream: use more --chains", mpc));
@@ -305,15 +316,34 @@ void ChainRun::run() {
         device.entry(), std::max<uint32_t>(1, (1u << 20) / (uint32_t)chains), scene.info.max_depth,
         1);
     Progress progress("mlt", o.quiet);
+    LaunchPacer pacer(o.control, per_launch);
+    const bool timed = o.control && o.control->timed();
     // Burn-in first (splat = 0): the chains move from their bootstrap starts, nothing is splatted.
     const uint32_t all = o.burnin + mpc;
     for (uint32_t done = 0; done < all;) {
         p.splat = done >= o.burnin ? 1u : 0u;
-        p.mutations = std::min(per_launch, (p.splat ? all : o.burnin) - done);
+        auto t_launch = Clock::now();
+        // The burn-in is not cut short by a deadline: its mutations are not the estimate.
+        p.mutations = p.splat ? (uint32_t)pacer.next(all - done)
+                              : std::min(per_launch, o.burnin - done);
+        if (p.mutations == 0) break;
         step_args.reset(params_arg, p);
         run_kernel_1d(device, ks, chains);
         done += p.mutations;
-        progress.update((double)done / all, fmt::format("{}/{} mutations per chain", done, all));
+        if (p.splat) {
+            pacer.launched(p.mutations, seconds_since(t_launch));
+            splatted = done - o.burnin;
+        }
+        progress.update(timed ? 1.0 - o.control->seconds_left() /
+                                      std::max(1e-9, seconds_since(t0) + o.control->seconds_left())
+                              : (double)done / all,
+                        timed ? fmt::format("{} mutations per chain", done)
+                              : fmt::format("{}/{} mutations per chain", done, all));
+        if (o.on_snapshot && o.control && splatted > 0 && done < all &&
+            o.control->snapshot_due()) {
+            o.on_snapshot(resolve(splatted));
+            o.control->snapshot_written();
+        }
     }
     progress.done();
     res.seconds_chains = seconds_since(t0);
@@ -325,13 +355,13 @@ void ChainRun::run() {
 // step's is not (var_iid). The weights come from the pooled bootstrap of all batches, fixed as b'
 // is, so b-hat_k stays linear in batch k's own samples. The large-step sums come per chain, in
 // chain order: deterministic.
-void ChainRun::estimate_b(const std::vector<uint32_t>& counts) {
+void ChainRun::estimate_b(const std::vector<uint32_t>& counts, MltResult& r) {
     const double R = scene.info.num_scenes;
     std::vector<ChainState> st(chains);
     device.queue().enqueueReadBuffer(buf.states, CL_TRUE, 0, st.size() * sizeof(ChainState),
                                      st.data());
-    res.b.resize(K);
-    res.b_relvar.resize(K);
+    r.b.resize(K);
+    r.b_relvar.resize(K);
     for (int k = 0; k < K; ++k) {
         double large = 0, n_large = 0;
         if (o.b_from_large_steps)
@@ -345,17 +375,17 @@ void ChainRun::estimate_b(const std::vector<uint32_t>& counts) {
         double w_large = std::isinf(prec_pool) ? 0 : prec_large / (prec_pool + prec_large);
         double mean = (1 - w_large) * pool_sum[k] / boot;
         if (w_large > 0) mean += w_large * large / n_large;
-        res.b[k] = R * mean;
+        r.b[k] = R * mean;
         double var = std::isinf(prec_pool) ? 0 : 1 / (prec_pool + prec_large);
-        res.b_relvar[k] = pool_mean > 0 ? var / (pool_mean * pool_mean) : 0;
+        r.b_relvar[k] = pool_mean > 0 ? var / (pool_mean * pool_mean) : 0;
     }
 }
 
 // X_k = (b' / spp_k) (A + (b-hat_k / b' - 1) S) / scale (ALGORITHM.md §3.1, rule 3): A the
 // splats, S their sensitivity to b'. Without large-step weights S = A, so X_k = b-hat_k / spp_k A,
 // §3's plain resolve. A batch with b' = 0 contributes 0 (§3).
-void ChainRun::resolve_films(const std::vector<uint32_t>& counts) {
-    estimate_b(counts);
+void ChainRun::resolve_films(const std::vector<uint32_t>& counts, MltResult& r) {
+    estimate_b(counts, r);
     const size_t film_len = (size_t)K * pixels * 3;
     auto read = [&](const cl::Buffer& b, size_t n) {
         std::vector<cl_long> v(n);
@@ -367,12 +397,12 @@ void ChainRun::resolve_films(const std::vector<uint32_t>& counts) {
     const bool has_s = p.lambda_b > 0.0f;
     std::vector<cl_long> fs = has_s ? read(buf.film_s, film_len * (pair ? 2 : 1))
                                     : std::vector<cl_long>();
-    res.film_a.assign(K, std::vector<float>(pixels * 3));
-    if (pair) res.film_b.assign(K, std::vector<float>(pixels * 3));
-    const double bw = res.b_weights;
+    r.film_a.assign(K, std::vector<float>(pixels * 3));
+    if (pair) r.film_b.assign(K, std::vector<float>(pixels * 3));
+    const double bw = r.b_weights;
     for (int k = 0; k < K; ++k) {
-        const double scale = (has_s ? bw : res.b[k]) / res.spp_per_batch / p.fixed_scale;
-        const double corr = has_s && bw > 0 ? res.b[k] / bw - 1.0 : 0.0;
+        const double scale = (has_s ? bw : r.b[k]) / r.spp_per_batch / p.fixed_scale;
+        const double corr = has_s && bw > 0 ? r.b[k] / bw - 1.0 : 0.0;
         for (uint32_t j = 0; j < pixels; ++j)
             for (int c = 0; c < 3; ++c) {
                 const size_t i = (size_t)k * pixels * 3 + (size_t)j * 3 + c;
@@ -383,40 +413,43 @@ void ChainRun::resolve_films(const std::vector<uint32_t>& counts) {
                     a += corr * (double)fs[si];
                     if (pair) b += corr * (double)fs[si + 3];
                 }
-                res.film_a[k][(size_t)j * 3 + c] = (float)(a * scale);
-                if (pair) res.film_b[k][(size_t)j * 3 + c] = (float)(b * scale);
+                r.film_a[k][(size_t)j * 3 + c] = (float)(a * scale);
+                if (pair) r.film_b[k][(size_t)j * 3 + c] = (float)(b * scale);
             }
     }
 }
 
 // n = sum w as it is; the second moments scaled by c_k^2, c_k = b_k / spp_k (MltResult::moments).
-void ChainRun::resolve_moments() {
+void ChainRun::resolve_moments(MltResult& r) {
     const size_t per_batch = (size_t)pixels * MLT_MOMENTS_PER_PIXEL;
     std::vector<cl_long> m(K * per_batch);
     device.queue().enqueueReadBuffer(buf.moments, CL_TRUE, 0, m.size() * sizeof(cl_long), m.data());
-    res.moments.assign(K, std::vector<double>(per_batch));
+    r.moments.assign(K, std::vector<double>(per_batch));
     for (int k = 0; k < K; ++k) {
-        double c = res.b[k] / res.spp_per_batch;
+        double c = r.b[k] / r.spp_per_batch;
         for (size_t i = 0; i < per_batch; ++i) {
             double v = m[(size_t)k * per_batch + i] / p.moment_scale;
-            res.moments[k][i] = i % MLT_MOMENTS_PER_PIXEL == 0 ? v : v * c * c;
+            r.moments[k][i] = i % MLT_MOMENTS_PER_PIXEL == 0 ? v : v * c * c;
         }
     }
 }
 
-MltResult ChainRun::resolve() {
+MltResult ChainRun::resolve(uint32_t splat_mutations) {
+    MltResult r = res;
+    r.spp_per_batch = (double)cpb * splat_mutations / pixels;
+    r.mutations = (uint64_t)chains * splat_mutations;
     // The per-chain counters, once: b-hat_k needs each batch's large-step count.
     std::vector<uint32_t> counts((size_t)chains * MLT_STAT_COUNT);
     device.queue().enqueueReadBuffer(buf.stats, CL_TRUE, 0, counts.size() * sizeof(uint32_t),
                                      counts.data());
     for (size_t i = 0; i < counts.size(); ++i)
-        res.stats.counts[i % MLT_STAT_COUNT] += counts[i];
-    resolve_films(counts);
-    res.visits.resize(pixels);
+        r.stats.counts[i % MLT_STAT_COUNT] += counts[i];
+    resolve_films(counts, r);
+    r.visits.resize(pixels);
     device.queue().enqueueReadBuffer(buf.visits, CL_TRUE, 0, pixels * sizeof(uint32_t),
-                                     res.visits.data());
-    if (o.per_sample) resolve_moments();
-    return std::move(res);
+                                     r.visits.data());
+    if (o.per_sample) resolve_moments(r);
+    return r;
 }
 
 } // namespace
@@ -428,7 +461,7 @@ MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene&
     run.allocate();
     run.bootstrap();
     run.run();
-    return run.resolve();
+    return run.resolve(run.splatted);
 }
 
 void record_chain_metadata(const MltResult& r, bool two_scenes, const std::string& prefix,
@@ -450,21 +483,37 @@ void record_chain_metadata(const MltResult& r, bool two_scenes, const std::strin
     metadata[key + "b_relative_error"] = fmt::format("{:.3g}", r.b_relative_error());
 }
 
-RenderedImage render_mlt_image(Device& device, const cl::Program& program, const DeviceScene& scene,
-                               const MltOptions& options,
-                               std::map<std::string, std::string>& metadata) {
-    if (options.target == MLT_TARGET_PAIR)
-        throw std::logic_error("render_mlt_image resolves film A only; the pair target has two");
-    MltResult r = run_mlt(device, program, scene, options);
-    const MltOptions& o = options;
+namespace {
+
+// Film A of a chain run as an image: the batch mean and its batch-means variance.
+RenderedImage image_of(const MltResult& r, const MltOptions& o) {
     RenderedImage img;
     img.width = r.width;
     img.height = r.height;
-    img.spp = (int)std::lround(o.spp);
+    // Under a time budget or in a snapshot, the mutations per pixel it reached.
+    img.spp = (o.control && o.control->timed()) || (double)r.mutations < o.spp * r.width * r.height
+                  ? (int)std::lround((double)r.mutations / ((double)r.width * r.height))
+                  : (int)std::lround(o.spp);
     batch_mean_and_variance(r.film_a, img.mean, img.variance);
     img.seconds = r.seconds_bootstrap + r.seconds_chains;
     img.paths = r.mutations;
     img.nonfinite_samples = r.stats.counts[MLT_STAT_NONFINITE];
+    return img;
+}
+
+} // namespace
+
+RenderedImage render_mlt_image(Device& device, const cl::Program& program, const DeviceScene& scene,
+                               const MltOptions& options,
+                               std::map<std::string, std::string>& metadata,
+                               const std::function<void(const RenderedImage&)>& on_snapshot) {
+    if (options.target == MLT_TARGET_PAIR)
+        throw std::logic_error("render_mlt_image resolves film A only; the pair target has two");
+    MltOptions o = options;
+    if (on_snapshot)
+        o.on_snapshot = [&](const MltResult& part) { on_snapshot(image_of(part, o)); };
+    MltResult r = run_mlt(device, program, scene, o);
+    RenderedImage img = image_of(r, o);
     metadata["mltedit:chains"] = std::to_string(r.chains);
     metadata["mltedit:batches"] = std::to_string(r.batches);
     metadata["mltedit:mutations_per_pixel_per_batch"] = fmt::format("{:.4g}", r.spp_per_batch);

@@ -11,12 +11,14 @@
 #pragma once
 
 #include "host/cl/device.h"
+#include "host/render/sampling_control.h"
 #include "host/upload/scene_setup.h"
 
 #include <array>
 #include <map>
 #include <string>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace mltedit {
@@ -48,6 +50,12 @@ struct MltOptions {
     std::vector<float> importance;
     // Also accumulate the splats' second moments (--variance per-sample, ALGORITHM.md §5).
     bool per_sample = false;
+    // A time budget, snapshots or cancellation (sampling_control.h); null: spp mutations per
+    // pixel in the default launches. With a timed control, spp is the most the chains run (it
+    // also sizes the chain count and the bootstrap as before).
+    SamplingControl* control = nullptr;
+    // Called with the result so far when a snapshot is due (MltResult's estimate at that point).
+    std::function<void(const struct MltResult&)> on_snapshot;
 };
 
 struct MltStats {
@@ -88,15 +96,16 @@ int default_chain_count(double total_mutations, int batches);
 // more, so that start states and b' keep pace with the image size.
 int default_bootstrap_count(uint32_t pixels);
 
+// The pool for runs that must show an image soon (--time, `mltedit session`) when --bootstrap is
+// not given: half a sample per pixel, at least 16384, at most the default. Its b is rougher at
+// first; b-hat_k's large-step part (ALGORITHM.md §3.1) takes over as the chains run.
+int quick_bootstrap_count(uint32_t pixels);
+
 // One run of the chains: check the options and size the run, allocate the device buffers,
 // bootstrap (b_k and the start states), run the chains, resolve the films into MltResult.
 MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene& scene,
                   const MltOptions& options);
 
-// A whole image from film A of the chains, for the targets MLT_TARGET_LUMINANCE (single-scene
-// PSSMLT) and MLT_TARGET_DIFFERENCE (the two-scene difference D = F - H): the batch mean and its
-// batch-means variance, with chain statistics (acceptance rates, chains, batches, b) added to
-// `metadata`.
 // The chain statistics of one run into `metadata`, keys "mltedit:<prefix>...": acceptance per
 // step type (large, small, and flip in two-scene mode), clamped splats, b-hat_k per batch, b' of
 // the weights, and b's relative standard error (ALGORITHM.md §3.1).
@@ -104,8 +113,13 @@ void record_chain_metadata(const MltResult& r, bool two_scenes, const std::strin
                            std::map<std::string, std::string>& metadata);
 
 struct RenderedImage;
+// A whole image from film A of the chains, for the targets MLT_TARGET_LUMINANCE (single-scene
+// PSSMLT) and MLT_TARGET_DIFFERENCE (the two-scene difference D = F - H): the batch mean and its
+// batch-means variance, with chain statistics (acceptance rates, chains, batches, b) added to
+// `metadata`. With options.control, on_snapshot gets the image so far when a snapshot is due.
 RenderedImage render_mlt_image(Device& device, const cl::Program& program, const DeviceScene& scene,
                                const MltOptions& options,
-                               std::map<std::string, std::string>& metadata);
+                               std::map<std::string, std::string>& metadata,
+                               const std::function<void(const RenderedImage&)>& on_snapshot = {});
 
 } // namespace mltedit

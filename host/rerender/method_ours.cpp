@@ -60,8 +60,33 @@ struct ControlVariate {
     bool any_difference;       // b1 > 0: the chain found some D != 0
 };
 
+// Step 1's estimates from one chain result (final or a snapshot): <D>_N1 and CV = H_M + <D>_N1
+// with the difference and cv layers, the cv batches and the acceptance metadata.
+ControlVariate step1_result(const RerenderInput& in, const MltOptions& m, const MltResult& r,
+                            RerenderOutput& out) {
+    ControlVariate cv;
+    out.difference = RgbImage{out.width, out.height, {}};
+    batch_mean_and_variance(r.film_a, out.difference.rgb, cv.var_d1);
+    if (m.per_sample) cv.var_d1 = per_sample_variance(r);
+    out.cv_batches.clear();
+    for (const std::vector<float>& d : r.film_a)
+        out.cv_batches.push_back(add(in.source.rgb, d));
+    out.cv = add(in.source, out.difference.rgb);
+    record_chain_metadata(r, true, "step1_", out.metadata);
+    out.metadata["mltedit:step1_spp"] = fmt::format("{:.4g}", per_pixel(r.mutations, out));
+    double b1 = 0;
+    for (double b : r.b)
+        b1 += b;
+    cv.any_difference = b1 > 0;
+    return cv;
+}
+
+void cv_alone(const RerenderInput& in, const ControlVariate& cv,
+              const std::vector<float>& importance, RerenderOutput& out);
+
 // Step 1: <D>_N1 of D = F - H from the two-scene difference chain, and CV = H_M + <D>_N1. Sets
-// the difference and cv layers, the cv batches and step 1's time and acceptance.
+// the difference and cv layers, the cv batches and step 1's time and acceptance. Its snapshots
+// are the CV estimate alone (cv_alone).
 ControlVariate control_variate(const RerenderInput& in, const RerenderOptions& o,
                                RerenderOutput& out) {
     auto t = StageClock::now();
@@ -71,20 +96,17 @@ ControlVariate control_variate(const RerenderInput& in, const RerenderOptions& o
     m.seed = o.seed;
     m.quiet = o.quiet;
     m.per_sample = o.variance == VarianceMode::PerSample;
+    m.control = o.control;
+    if (o.on_snapshot)
+        m.on_snapshot = [&](const MltResult& part) {
+            RerenderOutput partial = out;
+            ControlVariate cv = step1_result(in, m, part, partial);
+            cv_alone(in, cv, std::vector<float>(partial.cv.pixels(), 1.0f), partial);
+            o.on_snapshot(partial);
+        };
     MltResult r = run_mlt(in.device, in.program, in.scene, m);
-    ControlVariate cv;
-    out.difference = RgbImage{out.width, out.height, {}};
-    batch_mean_and_variance(r.film_a, out.difference.rgb, cv.var_d1);
-    if (m.per_sample) cv.var_d1 = per_sample_variance(r);
-    for (const std::vector<float>& d : r.film_a)
-        out.cv_batches.push_back(add(in.source.rgb, d));
-    out.cv = add(in.source, out.difference.rgb);
+    ControlVariate cv = step1_result(in, m, r, out);
     out.seconds["step 1"] = seconds_since(t);
-    record_chain_metadata(r, true, "step1_", out.metadata);
-    double b1 = 0;
-    for (double b : r.b)
-        b1 += b;
-    cv.any_difference = b1 > 0;
     return cv;
 }
 
@@ -132,7 +154,14 @@ void blend_three(const SourceImage& src, const ControlVariate& cv, const Step2Re
 RerenderOutput rerender_ours(const RerenderInput& in, const RerenderOptions& o) {
     if (!(o.n1 > 0)) throw std::invalid_argument("--method ours needs N1 > 0: step 2 needs D~");
     RerenderOutput out = start_output(in);
-    ControlVariate cv = control_variate(in, o, out); // F^CV = H_M + <D>_N1
+    // Under a time budget: step 1 gets N1 / (N1 + N2) of the time, step 2 what is left, and the
+    // blend its reserve.
+    const double reserve = blend_reserve_seconds(in, o.control);
+    ControlVariate cv;
+    {
+        StageDeadline step1(o.control, o.n2 > 0 ? o.n1 / (o.n1 + o.n2) : 1.0, reserve);
+        cv = control_variate(in, o, out); // F^CV = H_M + <D>_N1
+    }
     // Q's pixel factor from D~; where nothing differs anywhere step 1 looked (b1 = 0), Q = Q0.
     const std::vector<float> importance = cv.any_difference
                                               ? step2_importance(out.difference, in.source,
@@ -142,12 +171,26 @@ RerenderOutput rerender_ours(const RerenderInput& in, const RerenderOptions& o) 
         cv_alone(in, cv, importance, out);
         return out;
     }
-    Step2Result s2 = run_step2_chain(in, o, importance, o.n2, "step 2", out);
-    out.reuse = add(in.source, s2.mean_d);                     // F^reu = H_M + <D>_N2
-    out.rerender = RgbImage{out.width, out.height, s2.mean_f}; // F^ren = <F>_N2
+    // The three estimates so far, blended: step 2's snapshots and its final result.
+    auto finish = [&](const Step2Result& s2, RerenderOutput& o2) {
+        o2.reuse = add(in.source, s2.mean_d);                    // F^reu = H_M + <D>_N2
+        o2.rerender = RgbImage{o2.width, o2.height, s2.mean_f}; // F^ren = <F>_N2
+        std::vector<float> sigma = filtered_sigma(in, o, cv, s2, o2);
+        blend_three(in.source, cv, s2, sigma, o2);
+    };
+    Step2Snapshot snapshot;
+    if (o.on_snapshot)
+        snapshot = [&](const Step2Result& s2, RerenderOutput& partial) {
+            finish(s2, partial);
+            o.on_snapshot(partial);
+        };
+    Step2Result s2;
+    {
+        StageDeadline step2(o.control, 1.0, reserve);
+        s2 = run_step2_chain(in, o, importance, o.n2, "step 2", out, snapshot);
+    }
     auto t = StageClock::now();
-    std::vector<float> sigma = filtered_sigma(in, o, cv, s2, out);
-    blend_three(in.source, cv, s2, sigma, out);
+    finish(s2, out);
     out.seconds["blend"] = seconds_since(t);
     return out;
 }

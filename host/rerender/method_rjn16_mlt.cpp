@@ -8,9 +8,22 @@ namespace mltedit {
 RerenderOutput rerender_rjn16_mlt(const RerenderInput& in, const RerenderOptions& o) {
     RerenderOutput out = start_output(in);
     const std::vector<float> q0_alone((size_t)out.width * out.height, 1.0f);
-    Step2Result s = run_step2_chain(in, o, q0_alone, o.n1 + o.n2, "rjn16-mlt chain", out);
-    blend_reuse_rerender(in, o, s.mean_d, s.mean_f, s.moments, out);
-    out.cv = in.source; // no CV estimate: the layer shows H_M
+    auto finish = [&](const Step2Result& s, RerenderOutput& r) {
+        blend_reuse_rerender(in, o, s.mean_d, s.mean_f, s.moments, r);
+        r.cv = in.source; // no CV estimate: the layer shows H_M
+    };
+    Step2Snapshot snapshot;
+    if (o.on_snapshot)
+        snapshot = [&](const Step2Result& s, RerenderOutput& partial) {
+            finish(s, partial);
+            o.on_snapshot(partial);
+        };
+    Step2Result s;
+    {
+        StageDeadline chain(o.control, 1.0, blend_reserve_seconds(in, o.control));
+        s = run_step2_chain(in, o, q0_alone, o.n1 + o.n2, "rjn16-mlt chain", out, snapshot);
+    }
+    finish(s, out);
     return out;
 }
 

@@ -20,6 +20,7 @@
 #include "host/rerender/source_image.h"
 #include "meshio/image_io.h"
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -47,6 +48,14 @@ struct RerenderOptions {
     double importance_noise = 0.25;
     // Russian roulette in rjn16's independent samples (the chains' is mlt.russian_roulette).
     bool rr_paths = true;
+    // A time budget, snapshots or cancellation (host/render/sampling_control.h) for the whole
+    // re-render; null: n1 and n2 as given. Under a deadline, n1 and n2 are ceilings and the time
+    // is split between the steps in their ratio, less a reserve for the blend.
+    SamplingControl* control = nullptr;
+    // Called with the output so far when a snapshot is due: a valid estimate of T (during step 1
+    // the CV estimate alone, then the blend of the estimates so far), with metadata
+    // mltedit:split_reached.
+    std::function<void(const struct RerenderOutput&)> on_snapshot;
 };
 
 // The estimates are images (the output's EXR layers); pssmlt fills final_rgb and variance only.

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace mltedit {
 
 double seconds_since(StageClock::time_point start) {
@@ -15,6 +17,30 @@ RerenderOutput start_output(const RerenderInput& in) {
     out.width = (int)in.scene.info.width;
     out.height = (int)in.scene.info.height;
     return out;
+}
+
+double per_pixel(uint64_t mutations, const RerenderOutput& out) {
+    return (double)mutations / ((double)out.width * out.height);
+}
+
+double blend_reserve_seconds(const RerenderInput& in, const SamplingControl* control) {
+    if (!control || !control->timed()) return 0;
+    const double pixels = (double)in.scene.info.width * in.scene.info.height;
+    return std::min(7e-6 * pixels, 0.25 * std::max(0.0, control->seconds_left()));
+}
+
+StageDeadline::StageDeadline(SamplingControl* control, double share, double reserve)
+    : control_(control && control->timed() ? control : nullptr) {
+    if (!control_) return;
+    saved_ = control_->deadline();
+    const double stage = std::max(0.0, control_->seconds_left() - reserve) * share;
+    control_->set_deadline(SamplingControl::Clock::now() +
+                           std::chrono::duration_cast<SamplingControl::Clock::duration>(
+                               std::chrono::duration<double>(stage)));
+}
+
+StageDeadline::~StageDeadline() {
+    if (control_) control_->set_deadline(*saved_);
 }
 
 namespace {
@@ -35,9 +61,31 @@ void record_step2_batches(const RerenderInput& in, const MltResult& r, const Ste
 
 } // namespace
 
+namespace {
+
+// The step-2 estimates of one chain result (final or a snapshot), recorded in `out`.
+Step2Result step2_result(const RerenderInput& in, const MltOptions& m, const MltResult& r,
+                         const std::vector<float>& importance, RerenderOutput& out) {
+    Step2Batches b = step2_batches(r, importance);
+    Step2Result s;
+    std::vector<float> unused;
+    batch_mean_and_variance(b.f, s.mean_f, unused);
+    batch_mean_and_variance(b.d, s.mean_d, unused);
+    s.moments = m.per_sample ? step2_moments_chain_per_sample(r, importance)
+                             : step2_moments_batch(b.d, b.f);
+    record_step2_batches(in, r, b, importance, out);
+    out.metadata["mltedit:step2_spp"] = fmt::format("{:.4g}", per_pixel(r.mutations, out));
+    s.has_samples.resize(r.visits.size());
+    for (size_t p = 0; p < r.visits.size(); ++p)
+        s.has_samples[p] = r.visits[p] > 0;
+    return s;
+}
+
+} // namespace
+
 Step2Result run_step2_chain(const RerenderInput& in, const RerenderOptions& o,
                             const std::vector<float>& importance, double spp, const char* stage,
-                            RerenderOutput& out) {
+                            RerenderOutput& out, const Step2Snapshot& snapshot) {
     auto t = StageClock::now();
     MltOptions m = o.mlt;
     m.target = MLT_TARGET_PAIR;
@@ -46,19 +94,16 @@ Step2Result run_step2_chain(const RerenderInput& in, const RerenderOptions& o,
     m.quiet = o.quiet;
     m.importance = importance;
     m.per_sample = o.variance == VarianceMode::PerSample;
+    m.control = o.control;
+    if (snapshot)
+        m.on_snapshot = [&](const MltResult& part) {
+            RerenderOutput partial = out;
+            Step2Result s = step2_result(in, m, part, importance, partial);
+            snapshot(s, partial);
+        };
     MltResult r = run_mlt(in.device, in.program, in.scene, m);
-    Step2Batches b = step2_batches(r, importance);
-    Step2Result s;
-    std::vector<float> unused;
-    batch_mean_and_variance(b.f, s.mean_f, unused);
-    batch_mean_and_variance(b.d, s.mean_d, unused);
-    s.moments = m.per_sample ? step2_moments_chain_per_sample(r, importance)
-                             : step2_moments_batch(b.d, b.f);
+    Step2Result s = step2_result(in, m, r, importance, out);
     out.seconds[stage] = seconds_since(t);
-    record_step2_batches(in, r, b, importance, out);
-    s.has_samples.resize(r.visits.size());
-    for (size_t p = 0; p < r.visits.size(); ++p)
-        s.has_samples[p] = r.visits[p] > 0;
     return s;
 }
 

@@ -8,6 +8,8 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <vector>
 
 namespace mltedit {
@@ -17,6 +19,29 @@ double seconds_since(StageClock::time_point start);
 
 // An output of the render's size, with nothing in it yet.
 RerenderOutput start_output(const RerenderInput& input);
+
+// The mutations (or samples) per pixel a run reached: total mutations over pixels.
+double per_pixel(uint64_t mutations, const RerenderOutput& out);
+
+// Seconds kept back from the sampling for the blend under a time budget: 7 us per pixel, the
+// blend's measured cost on PoCL with 2 cores (0.33-0.49 s at 256x256), at most a quarter of the time
+// left.
+double blend_reserve_seconds(const RerenderInput& input, const SamplingControl* control);
+
+// Under a timed control, a stage's deadline: `share` of the time left to the re-render's
+// deadline, less `reserve` seconds for what follows. The re-render's deadline comes back when it
+// goes out of scope. Without a timed control it does nothing.
+class StageDeadline {
+  public:
+    StageDeadline(SamplingControl* control, double share, double reserve);
+    ~StageDeadline();
+    StageDeadline(const StageDeadline&) = delete;
+    StageDeadline& operator=(const StageDeadline&) = delete;
+
+  private:
+    SamplingControl* control_;
+    std::optional<SamplingControl::Clock::time_point> saved_;
+};
 
 // The means of the step-2 chain's estimates and their moments.
 struct Step2Result {
@@ -29,9 +54,12 @@ struct Step2Result {
 // mutations per pixel on step 2's own streams (its estimates must be uncorrelated with step 1's
 // <D>). Sets out's reuse and re-render batches, the importance and samples layers, the
 // acceptance metadata and out.seconds[stage].
+// With options.control, `snapshot` gets the step-2 result so far and a copy of `out` updated
+// with it whenever a snapshot is due; mltedit:step2_spp records the mutations per pixel reached.
+using Step2Snapshot = std::function<void(const Step2Result&, RerenderOutput&)>;
 Step2Result run_step2_chain(const RerenderInput& input, const RerenderOptions& options,
                             const std::vector<float>& importance, double spp, const char* stage,
-                            RerenderOutput& out);
+                            RerenderOutput& out, const Step2Snapshot& snapshot = {});
 
 // The RJN16 baselines' blend: reuse = H_M + <D>, re-render = <F>, their 2x2 Σ NL-means filtered
 // with reuse as the guide, and the BLUE blend. Sets reuse, rerender, difference (<D>), the

@@ -45,7 +45,8 @@ void resolve(const std::vector<std::vector<float>>& acc, size_t pixels, int spp,
 
 Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
                                   const DeviceScene& scene, int spp, uint32_t seed,
-                                  bool russian_roulette, bool quiet) {
+                                  bool russian_roulette, bool quiet, SamplingControl* control,
+                                  const std::function<void(const Rjn16Samples&)>& snapshot) {
     if (scene.info.num_scenes != 2u)
         throw std::logic_error("render_rjn16_samples needs a two-scene upload");
     if (spp <= 0) throw std::invalid_argument("RJN16 needs at least one sample per pixel");
@@ -71,16 +72,27 @@ Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
     int per_pass = (int)work_per_invocation(
         device.entry(), (unsigned)std::clamp<size_t>((1u << 19) / std::max<size_t>(pixels, 1), 1, 64),
         scene.info.max_depth, 2);
-    Rjn16Samples out;
-    out.seconds =
-        run_passes(device, k, args, pass_arg, pixels, spp, per_pass, seed, russian_roulette, "rjn16",
-                   quiet);
-    out.spp = spp;
-    out.traces = 2ull * pixels * (uint64_t)spp;
-    std::vector<std::vector<float>> host(kAccumulators, std::vector<float>(pixels * 4));
-    for (int i = 0; i < kAccumulators; ++i)
-        device.queue().enqueueReadBuffer(acc[i], CL_TRUE, 0, bytes, host[i].data());
-    resolve(host, pixels, spp, out);
+    // The accumulators after `done` samples per pixel: read back and resolved.
+    auto samples_after = [&](int done) {
+        Rjn16Samples s;
+        s.spp = done;
+        s.traces = 2ull * pixels * (uint64_t)done;
+        std::vector<std::vector<float>> host(kAccumulators, std::vector<float>(pixels * 4));
+        for (int i = 0; i < kAccumulators; ++i)
+            device.queue().enqueueReadBuffer(acc[i], CL_TRUE, 0, bytes, host[i].data());
+        resolve(host, pixels, done, s);
+        return s;
+    };
+    auto on_snapshot = [&](int done) {
+        Rjn16Samples s = samples_after(done);
+        s.seconds = 0;
+        snapshot(s);
+    };
+    PassesRun run = run_passes(device, k, args, pass_arg, pixels, spp, per_pass, seed,
+                               russian_roulette, "rjn16", quiet, control,
+                               snapshot ? std::function<void(int)>(on_snapshot) : nullptr);
+    Rjn16Samples out = samples_after(run.spp);
+    out.seconds = run.seconds;
     return out;
 }
 

@@ -2,6 +2,10 @@
 // and in T with single-scene contributions.
 #pragma once
 
+#include "host/render/sampling_control.h"
+
+#include <functional>
+
 #include "host/render/estimators.h"
 #include "host/cl/device.h"
 #include "host/upload/scene_setup.h"
@@ -18,9 +22,13 @@ struct Rjn16Samples {
     uint64_t traces = 0; // two per sample
 };
 
-// `scene` must be a two-scene upload (materials_s = S, materials_t = T).
+// `scene` must be a two-scene upload (materials_s = S, materials_t = T). With a control
+// (sampling_control.h) spp is the most it samples, and `snapshot` gets the samples so far
+// whenever a snapshot is due.
 Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
                                   const DeviceScene& scene, int spp, uint32_t seed,
-                                  bool russian_roulette, bool quiet);
+                                  bool russian_roulette, bool quiet,
+                                  SamplingControl* control = nullptr,
+                                  const std::function<void(const Rjn16Samples&)>& snapshot = {});
 
 } // namespace mltedit

@@ -34,6 +34,26 @@ void setup_camera(const CameraDesc& camera, int width, int height, SceneInfo& in
     info.tan_half_fov = std::tan(camera.fov_degrees * 0.5f * (float)M_PI / 180.0f);
 }
 
+void set_material_tables(const SceneDesc& source, const SceneDesc* target, HostScene& host) {
+    host.materials_s = source.materials;
+    host.materials_t = target ? target->materials : source.materials;
+    if (host.materials_t.size() != host.materials_s.size())
+        throw std::runtime_error(fmt::format("{} and {} have different material tables",
+                                             source.path, target ? target->path : source.path));
+    if (host.materials_s.empty()) {
+        // Kernels index material 0 only through primitives; an empty scene still needs a buffer.
+        const Material grey = diffuse_material(make_float3(0.5f, 0.5f, 0.5f));
+        host.materials_s.push_back(grey);
+        host.materials_t.push_back(grey);
+    }
+    // Before the comparison: textured materials must name merged nodes (texture_table.h).
+    host.textures = merge_textures(source, target, host.materials_s, host.materials_t);
+    host.edited.assign(host.materials_s.size(), 0u);
+    for (size_t i = 0; i < host.edited.size(); ++i)
+        host.edited[i] =
+            std::memcmp(&host.materials_s[i], &host.materials_t[i], sizeof(Material)) != 0;
+}
+
 HostScene prepare_scene(const SceneDesc& source, const SceneDesc* target,
                         const SceneOverrides& overrides) {
     HostScene host;
@@ -51,23 +71,7 @@ HostScene prepare_scene(const SceneDesc& source, const SceneDesc* target,
             SourceLoc{source.path, 0, 0},
             "the scene has no shapes: nothing to render (expected at least one Shape)");
     host.geometry = build_geometry(source);
-    host.materials_s = source.materials;
-    host.materials_t = target ? target->materials : source.materials;
-    if (host.materials_t.size() != host.materials_s.size())
-        throw std::runtime_error(fmt::format("{} and {} have different material tables",
-                                             source.path, target ? target->path : source.path));
-    if (host.materials_s.empty()) {
-        // Kernels index material 0 only through primitives; an empty scene still needs a buffer.
-        const Material grey = diffuse_material(make_float3(0.5f, 0.5f, 0.5f));
-        host.materials_s.push_back(grey);
-        host.materials_t.push_back(grey);
-    }
-    // Before the comparison: textured materials must name merged nodes (texture_table.h).
-    host.textures = merge_textures(source, target, host.materials_s, host.materials_t);
-    host.edited.resize(host.materials_s.size());
-    for (size_t i = 0; i < host.edited.size(); ++i)
-        host.edited[i] =
-            std::memcmp(&host.materials_s[i], &host.materials_t[i], sizeof(Material)) != 0;
+    set_material_tables(source, target, host);
 
     SceneInfo& info = host.info;
     info = SceneInfo{};
@@ -121,6 +125,27 @@ DeviceScene upload_scene(Device& device, const HostScene& host) {
     MLT_SCENE_BUFFERS(MLT_UPLOAD_)
 #undef MLT_UPLOAD_
     return d;
+}
+
+void upload_material_tables(Device& device, const HostScene& host, DeviceScene& scene) {
+    // The entries set_material_tables fills, by their host source; the rest stay on the device.
+    auto is_material_table = [](const char* source) {
+        const std::string s = source;
+        return s.rfind("materials_", 0) == 0 || s == "edited" || s.rfind("textures.", 0) == 0;
+    };
+    std::vector<BufferNeed> needs;
+#define MLT_NEED_(name, type, source)                                                              \
+    if (is_material_table(#source))                                                                \
+        needs.push_back(                                                                           \
+            {"the scene's " #name, std::max<size_t>(host.source.size(), 1) * sizeof(type)});
+    MLT_SCENE_BUFFERS(MLT_NEED_)
+#undef MLT_NEED_
+    check_device_memory(device, "the edited materials and textures", needs, "a smaller scene");
+    size_t unused = 0;
+#define MLT_UPLOAD_(name, type, source)                                                            \
+    if (is_material_table(#source)) scene.name = make_buffer<type>(device, host.source, unused);
+    MLT_SCENE_BUFFERS(MLT_UPLOAD_)
+#undef MLT_UPLOAD_
 }
 
 void set_scene_args(KernelArgs& args, const DeviceScene& scene) {

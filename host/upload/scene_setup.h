@@ -41,6 +41,11 @@ struct HostScene {
 HostScene prepare_scene(const SceneDesc& source, const SceneDesc* target,
                         const SceneOverrides& overrides);
 
+// S's and T's material tables, their merged textures and the edited flags (T = S when target is
+// null); prepare_scene's, and a session's after each edit: geometry, BVH, lights and camera do
+// not depend on them (an edit changes materials and textures only).
+void set_material_tables(const SceneDesc& source, const SceneDesc* target, HostScene& host);
+
 // The light table: one entry per emitting primitive with non-zero radiance, plus the point,
 // spot, distant and infinite lights; select_prob proportional to power. Fills
 // geometry.prims[i].light, and the environment map buffer when the infinite light has a map.
@@ -60,6 +65,10 @@ struct DeviceScene {
 };
 
 DeviceScene upload_scene(Device& device, const HostScene& host);
+
+// Replaces the device buffers that set_material_tables fills (materials_s, materials_t, edited,
+// the texture arrays); the geometry's buffers stay as they are. scene.bytes is not updated.
+void upload_material_tables(Device& device, const HostScene& host, DeviceScene& scene);
 
 // Sets a kernel's scene arguments (MLT_SCENE_KERNEL_ARGS in kernels/shared/geometry/scene_view.h:
 // the info, then MLT_SCENE_BUFFERS) as the next ones of `args` (KernelArgs::scene); the kernel's
