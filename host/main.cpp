@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
     add(mltedit::cli::add_devices_command);
     add(mltedit::cli::add_render_command);
     add(mltedit::cli::add_rerender_command);
+    add(mltedit::cli::add_session_command);
     add(mltedit::cli::add_diff_command);
     try {
         app.parse(argc, argv);

@@ -8,16 +8,13 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <thread>
 #include <vector>
 
-extern char** environ;
 
 using namespace mltedit;
 namespace fs = std::filesystem;
@@ -98,37 +95,11 @@ TEST_CASE("a signal during the output write leaves no file behind", "[cli]") {
         test::TempDir dir;
         fs::create_directories(dir.str("out"));
         const std::string log = dir.str("log"), out = dir.str("out/x.exr");
-        std::vector<std::string> args = {MLTEDIT_BINARY, "render", kBox, "--resolution", "16x16",
-                                         "--spp", "2", "-o", out};
-        std::vector<char*> argv;
-        for (std::string& a : args)
-            argv.push_back(a.data());
-        argv.push_back(nullptr);
-        std::vector<std::string> env_strings = {"MLTEDIT_FAULT_COMMIT_DELAY_MS=60000"};
-        for (char** e = environ; *e; ++e)
-            env_strings.push_back(*e);
-        std::vector<char*> envp;
-        for (std::string& e : env_strings)
-            envp.push_back(e.data());
-        envp.push_back(nullptr);
-        posix_spawn_file_actions_t files;
-        posix_spawn_file_actions_init(&files);
-        posix_spawn_file_actions_addopen(&files, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        posix_spawn_file_actions_adddup2(&files, 1, 2);
-        posix_spawnattr_t attr;
-        posix_spawnattr_init(&attr);
-        sigset_t all;
-        sigfillset(&all);
-        posix_spawnattr_setsigdefault(&attr, &all);
-        posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
-        pid_t pid = -1;
-        REQUIRE(posix_spawn(&pid, argv[0], &files, &attr, argv.data(), envp.data()) == 0);
-        posix_spawn_file_actions_destroy(&files);
-        posix_spawnattr_destroy(&attr);
-        auto logged = [&] {
-            std::ifstream in(log);
-            return std::string((std::istreambuf_iterator<char>(in)), {});
-        };
+        pid_t pid = test::spawn_mltedit(
+            {"render", kBox, "--resolution", "16x16", "--spp", "2", "-o", out}, log,
+            {"MLTEDIT_FAULT_COMMIT_DELAY_MS=60000"});
+        REQUIRE(pid > 0);
+        auto logged = [&] { return test::read_text(log); };
         for (int i = 0; i < 2400 && logged().find("pausing before commit") == std::string::npos;
              ++i)
             std::this_thread::sleep_for(std::chrono::milliseconds(50));

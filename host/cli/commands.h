@@ -14,5 +14,6 @@ Command add_devices_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
 Command add_diff_command(CLI::App& app);
 Command add_rerender_command(CLI::App& app);
+Command add_session_command(CLI::App& app);
 
 } // namespace mltedit::cli

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace mltedit::test {
 
@@ -14,6 +15,15 @@ struct CliResult {
 
 // Runs `env MLTEDIT_BINARY args` through the shell; `env` is a prefix of VAR=value words.
 CliResult run_mltedit(const std::string& args, const std::string& env = "");
+
+// Starts `MLTEDIT_BINARY args` in the background with default signal dispositions (a shell's
+// background job would ignore SIGINT), stdout and stderr to `log`, `env` (VAR=value strings)
+// added to this process's environment. Returns its pid (waitpid is the caller's).
+int spawn_mltedit(const std::vector<std::string>& args, const std::string& log,
+                  const std::vector<std::string>& env = {});
+
+// The whole of a text file ("" if it cannot be read).
+std::string read_text(const std::string& path);
 
 // A new empty folder under the system temporary directory, removed when the object dies.
 class TempDir {
