@@ -11,6 +11,7 @@ namespace {
 // A paced launch aims at this many seconds: short enough for a snapshot or the deadline to come
 // on time, long enough that the launch overhead (about a millisecond on PoCL) stays small.
 constexpr double kLaunchSeconds = 0.2;
+constexpr double kSnapshotWaitPerCost = 4.0;
 } // namespace
 
 SamplingControl::SamplingControl(double budget_seconds, double snapshot_seconds,
@@ -42,13 +43,20 @@ bool SamplingControl::snapshot_due() {
     if (now < next_snapshot_) return false;
     ++snapshots_;
     next_interval_ = std::min(snapshot_seconds_, next_interval_ * 2);
-    snapshot_written();
+    snapshot_started_ = now;
+    next_snapshot_ = now + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(next_interval_));
     return true;
 }
 
 void SamplingControl::snapshot_written() {
-    next_snapshot_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                        std::chrono::duration<double>(next_interval_));
+    const Clock::time_point now = Clock::now();
+    // Snapshots take at most a fifth of the time: the next one waits at least four times as
+    // long as this one took (a rerender's blend costs 0.3-0.8 s at 256x256 on 2 cores).
+    const double cost = std::chrono::duration<double>(now - snapshot_started_).count();
+    const double wait = std::max(next_interval_, kSnapshotWaitPerCost * cost);
+    next_snapshot_ = now + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(wait));
 }
 
 double SamplingControl::seconds_to_snapshot() const {
@@ -67,7 +75,8 @@ uint64_t LaunchPacer::next(uint64_t units_left) {
     if (!control_) return std::min(default_units_, units_left);
     if (control_->cancelled()) throw SamplingCancelled();
     if (fixed_launches_) return std::min(default_units_, units_left);
-    // The first launch is one unit: it measures the rate.
+    // The first launch is one unit, even past the deadline: it measures the rate, and a stage
+    // needs one launch to have an estimate at all.
     if (seconds_per_unit_ <= 0) return 1;
     const double left = control_->seconds_left();
     // Stop when even one unit would end further past the deadline than it stops before it.

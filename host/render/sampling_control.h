@@ -53,8 +53,8 @@ class SamplingControl {
     bool cancelled();
 
     // True once per snapshot time that has passed; the caller then takes the snapshot and calls
-    // snapshot_written, from when the next interval counts (a slow snapshot does not make the
-    // next one due at once).
+    // snapshot_written, from when the next interval counts: the interval, or four times what the
+    // snapshot took if that is longer, so that snapshots cost at most a fifth of the time.
     bool snapshot_due();
     void snapshot_written();
     // Seconds to the next snapshot (infinite when not progressive).
@@ -64,7 +64,7 @@ class SamplingControl {
   private:
     std::optional<Clock::time_point> deadline_;
     double snapshot_seconds_ = 0, next_interval_ = 0;
-    Clock::time_point next_snapshot_;
+    Clock::time_point next_snapshot_, snapshot_started_;
     int snapshots_ = 0;
     std::function<bool()> cancel_;
     bool cancelled_ = false;
