@@ -17,6 +17,12 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Catch2 REQUIRED)
 find_package(Threads REQUIRED)
+# Open MPI (issue 16) is optional: without it the binary is one process, and `mpirun` of it is
+# refused with a message (host/util/world.h). -DMLTEDIT_MPI=OFF builds without it.
+option(MLTEDIT_MPI "Build with MPI when it is found" ON)
+if(MLTEDIT_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED) # Debian's libstb-dev ships the implementations
 
@@ -92,6 +98,13 @@ mltedit_layer(mltedit_cl cl SOURCES ${HOST_UTIL_SOURCES} ${HOST_CL_SOURCES} ${ML
               DEPENDS mltedit_kernels OpenCL::OpenCL fmt::fmt Threads::Threads)
 target_compile_definitions(mltedit_cl PUBLIC CL_HPP_TARGET_OPENCL_VERSION=120
                            CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS)
+if(MPI_CXX_FOUND)
+  target_link_libraries(mltedit_cl PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(mltedit_cl PRIVATE MLTEDIT_WITH_MPI=1)
+  message(STATUS "mltedit: MPI found (${MPI_CXX_LIBRARY_VERSION_STRING}); mpirun -np N works")
+else()
+  message(STATUS "mltedit: no MPI; the binary runs as one process")
+endif()
 # upload: a SceneDesc becomes geometry, BVH, light and material tables, then device buffers.
 file(GLOB HOST_UPLOAD_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/upload/*.cpp)
 mltedit_layer(mltedit_upload upload SOURCES ${HOST_UPLOAD_SOURCES}
@@ -143,6 +156,8 @@ foreach(src ${TEST_SOURCES})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
                        "MLTEDIT_CACHE_DIR=${MLTEDIT_TEST_CACHE};POCL_CACHE_DIR=${MLTEDIT_TEST_CACHE}/pocl;RUSTICL_ENABLE=llvmpipe;MESA_SHADER_CACHE_DIR=${MLTEDIT_TEST_CACHE}/mesa")
 endforeach()
+# test_mpi exits 77 (skipped, with a notice) in a build without MPI or without mpirun.
+set_tests_properties(test_mpi PROPERTIES SKIP_RETURN_CODE 77)
 
 # Every kernel file passes clang's OpenCL C 1.2 front end with warnings as errors (STYLE.md §4).
 find_program(CLANG_EXECUTABLE NAMES clang clang-14 clang-15 clang-16)

@@ -13,7 +13,9 @@ cd "$(dirname "$0")"
 
 # mesa-opencl-icd: rusticl, the second OpenCL implementation the tests run on (test_devices);
 # clang and libclang-rt-14-dev: the OpenCL C front-end checks and the fuzzers (tests/fuzz).
+# openmpi-bin and libopenmpi-dev: `mpirun -np N mltedit ...` (issue 16; optional at build time).
 PACKAGES=(cmake make g++ clang libclang-rt-14-dev pkg-config pocl-opencl-icd mesa-opencl-icd
+          openmpi-bin libopenmpi-dev
           ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers clinfo libopenmesh-dev
           libopenexr-dev libimath-dev catch2 libstb-dev libcli11-dev libfmt-dev python3)
 

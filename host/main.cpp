@@ -1,6 +1,7 @@
 // mltedit: re-render a pbrt scene after a material edit (see README.md).
 #include "host/cli/commands.h"
 #include "host/cl/device.h"
+#include "host/util/world.h"
 #include "meshio/image_io.h"
 #include "meshio/scene_desc.h"
 
@@ -27,20 +28,31 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
     }
+    // Under mpirun, every rank runs the command; a rank that fails ends the whole job
+    // (world::abort_job) so that no rank waits forever in a collective call.
+    mltedit::world::init(&argc, &argv);
+    std::string error;
     try {
         for (auto& [sub, run] : commands)
-            if (sub->parsed()) return run();
+            if (sub->parsed()) {
+                int status = run();
+                mltedit::world::finalize();
+                return status;
+            }
     } catch (const mltedit::SceneError& e) {
-        fmt::print(stderr, "{}\n", e.what());
+        error = e.what();
     } catch (const mltedit::OpenClError& e) {
-        fmt::print(stderr, "mltedit: OpenCL: {}\n", e.what());
+        error = fmt::format("mltedit: OpenCL: {}", e.what());
     } catch (const cl::Error& e) {
-        fmt::print(stderr, "mltedit: OpenCL call {} failed: {}\n", e.what(),
-                   mltedit::cl_error_name(e.err()));
+        error = fmt::format("mltedit: OpenCL call {} failed: {}", e.what(),
+                            mltedit::cl_error_name(e.err()));
     } catch (const mltedit::ImageError& e) {
-        fmt::print(stderr, "mltedit: {}\n", e.what());
+        error = fmt::format("mltedit: {}", e.what());
     } catch (const std::exception& e) {
-        fmt::print(stderr, "mltedit: error: {}\n", e.what());
+        error = fmt::format("mltedit: error: {}", e.what());
     }
+    if (mltedit::world::distributed()) mltedit::world::abort_job(error);
+    fmt::print(stderr, "{}\n", error);
+    mltedit::world::finalize();
     return 1;
 }

@@ -9,8 +9,8 @@
 
 __kernel void render_pt(MLT_SCENE_KERNEL_ARGS, PtPass pass, __global float4* mean,
                         __global float4* m2, __global uint* nonfinite, __global uint* ray_count) {
-    uint id = get_global_id(0);
-    if (id >= info.width * info.height) return;
+    uint id = pass.first + get_global_id(0);
+    if (id >= pass.last) return;
     SceneView sc = MLT_SCENE_VIEW();
 
     float px = (float)(id % info.width), py = (float)(id / info.width);

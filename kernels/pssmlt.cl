@@ -78,9 +78,8 @@ MLT_FN void mlt_splat_state(__global long* film_a, __global long* film_b, __glob
 
 __kernel void mlt_bootstrap(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float* importance,
                             __global float* target_out) {
-    uint id = get_global_id(0);
-    uint batches = p.chains / p.chains_per_batch;
-    if (id >= batches * p.bootstrap_per_batch) return;
+    uint id = p.first + get_global_id(0);
+    if (id >= p.last) return;
     SceneView sc = MLT_SCENE_VIEW();
     uint batch = id / p.bootstrap_per_batch, i = id % p.bootstrap_per_batch;
     SampleSource src;
@@ -96,8 +95,8 @@ __kernel void mlt_bootstrap(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const f
 __kernel void mlt_init(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float* importance,
                        __global const uint* start, __global float* u_cur,
                        __global ChainState* states) {
-    uint c = get_global_id(0);
-    if (c >= p.chains) return;
+    uint c = p.first + get_global_id(0);
+    if (c >= p.last) return;
     SceneView sc = MLT_SCENE_VIEW();
     uint batch = c / p.chains_per_batch;
     ulong key = rng_key(MLT_RNG_BOOTSTRAP, p.seed, batch, start[c]);
@@ -129,8 +128,8 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
                        __global float* u_cur, __global float* u_prop, __global ChainState* states,
                        __global long* film_a, __global long* film_b, __global long* film_s,
                        __global uint* stats, __global uint* visits, __global long* moments) {
-    uint c = get_global_id(0);
-    if (c >= p.chains) return;
+    uint c = p.first + get_global_id(0);
+    if (c >= p.last) return;
     SceneView sc = MLT_SCENE_VIEW();
     uint batch = c / p.chains_per_batch;
     size_t film_offset = (size_t)batch * p.pixels * 3u;

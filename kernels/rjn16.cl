@@ -9,8 +9,8 @@
 __kernel void render_rjn16(MLT_SCENE_KERNEL_ARGS, PtPass pass, __global float4* mean_d,
                            __global float4* mean_f, __global float4* m2_d, __global float4* m2_f,
                            __global float4* c_df) {
-    uint id = get_global_id(0);
-    if (id >= info.width * info.height) return;
+    uint id = pass.first + get_global_id(0);
+    if (id >= pass.last) return;
     // Two single-scene views: S's materials, and T's materials in S's place.
     SceneView sc = MLT_SCENE_VIEW();
     SceneView sc_s = scene_view_single(sc, 0u), sc_t = scene_view_single(sc, 1u);

@@ -30,7 +30,7 @@ struct Probe {
     float two = 2.0f;
     cl::Buffer in{device.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(float), &two};
     cl::Buffer out{device.context(), CL_MEM_WRITE_ONLY, sizeof(uint32_t)};
-    PtPass pass{40u, 0u, 0u, 0u};
+    PtPass pass{40u, 0u, 0u, 0u, 0u, 0u};
 };
 
 } // namespace

@@ -69,6 +69,11 @@ TEST_CASE("a time budget ends path tracing and the chains within 10 % of it", "[
     HostScene host = prepare_scene(box, nullptr, ov);
     DeviceScene scene = upload_scene(test::test_device(), host);
     const double budget = 2.0;
+    // PoCL compiles a kernel at its first launch of a kind (seconds, with a cold cache): these
+    // untimed runs of the same sizes do it before the clock starts.
+    path_trace(scene, 2, 1);
+    MltOptions warm = chain_options(2, 2);
+    run_mlt(test::test_device(), test::test_program(), scene, warm);
     SECTION("path tracing") {
         SamplingControl control(budget, 0);
         RenderedImage img = path_trace(scene, 1 << 20, 1, &control);
@@ -95,10 +100,12 @@ TEST_CASE("a rerender's time budget is honoured within 10 %, split in the ratio 
     test::CliResult h = test::run_mltedit("render " + kBox + " --resolution 64x64 --spp 64 -q -o " +
                                           dir.str("h.exr"));
     REQUIRE(h.status == 0);
-    test::CliResult r = test::run_mltedit("rerender " + kBox + " --edit " + kEdits +
-                                          "tallbox-gold.pbrt --resolution 64x64 --source " +
-                                          dir.str("h.exr") + " --time 3 --split 1:3 -o " +
-                                          dir.str("t.exr"));
+    const std::string rerender = "rerender " + kBox + " --edit " + kEdits +
+                                 "tallbox-gold.pbrt --resolution 64x64 --source " +
+                                 dir.str("h.exr") + " --split 1:3 -o " + dir.str("t.exr");
+    // A first, short run compiles what PoCL compiles at first launch (a cold cache's seconds).
+    REQUIRE(test::run_mltedit(rerender + " --time 0.5 -q").status == 0);
+    test::CliResult r = test::run_mltedit(rerender + " --time 3");
     INFO(r.output);
     REQUIRE(r.status == 0);
     // "(64x64, ours N1:N2; blend B s, step 1 S1 s, step 2 S2 s, ...)": N1:N2 is the split reached.

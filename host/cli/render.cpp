@@ -12,6 +12,7 @@
 #include "host/render/pssmlt.h"
 #include "host/render/sampling_control.h"
 #include "host/upload/scene_hash.h"
+#include "host/util/world.h"
 #include "meshio/edit.h"
 
 #include <fmt/format.h>
@@ -104,8 +105,12 @@ void add_render_metadata(const RenderCli& c, const RenderedImage& img, const Hos
     md["mltedit:nonfinite_samples"] = std::to_string(img.nonfinite_samples);
 }
 
-int run_render(const RenderCli& c) {
+int run_render(const RenderCli& cli) {
     auto t_start = std::chrono::steady_clock::now();
+    world::refuse_clocks(cli.o.time_budget, cli.o.progressive);
+    // Under mpirun, rank 0 speaks and writes; the others render their share quietly.
+    RenderCli c = cli;
+    if (world::rank() != 0) c.o.quiet = true;
     const bool difference = c.integrator == "difference";
     if (difference && c.edit.empty())
         throw std::runtime_error("--integrator difference needs --edit EDIT (the scene T)");
@@ -130,12 +135,15 @@ int run_render(const RenderCli& c) {
     // The EXR and its preview, written together or not at all (OutputSet): the final image, and
     // with --progressive each snapshot before it (metadata mltedit:snapshot).
     auto write_outputs = [&](const RenderedImage& img, Image out, int snapshot) {
+        if (world::rank() != 0) return;
         out.width = img.width;
         out.height = img.height;
         out.layers.push_back({"", img.mean});
         out.layers.push_back({"variance", img.variance});
         add_render_metadata(c, img, host, device, source, out);
         if (snapshot > 0) out.metadata["mltedit:snapshot"] = std::to_string(snapshot);
+        out.metadata["mltedit:ranks"] = std::to_string(world::size());
+        out.metadata["mltedit:reduced_bytes"] = std::to_string(world::reduced_bytes());
         if (c.o.time_budget > 0)
             out.metadata["mltedit:time_budget"] = fmt::format("{:g}", c.o.time_budget);
         out.half = c.o.half;
@@ -151,6 +159,7 @@ int run_render(const RenderCli& c) {
         outputs.commit_all();
     };
     Image out;
+    world::fault_point();
     // The budget counts from here: the first sample (SamplingControl).
     SamplingControl control(c.o.time_budget, c.o.progressive);
     const bool controlled = c.o.time_budget > 0 || c.o.progressive > 0;
@@ -179,9 +188,13 @@ int run_render(const RenderCli& c) {
                                  : fmt::format(", b ±{:.2g} %", 100 * std::stod(b_err->second));
         fmt::print(stderr,
                    "wrote {} and {} ({}x{}, {} spp, render {:.2f} s, {:.3f} M paths/s{}, "
-                   "total {:.2f} s)\n",
+                   "total {:.2f} s{})\n",
                    exr, png, img.width, img.height, img.spp, img.seconds,
-                   img.paths / img.seconds * 1e-6, b_note, total);
+                   img.paths / img.seconds * 1e-6, b_note, total,
+                   world::distributed()
+                       ? fmt::format(", on {} ranks, {:.2f} MiB reduced", world::size(),
+                                     world::reduced_bytes() / 1048576.0)
+                       : "");
     }
     return 0;
 }

@@ -12,6 +12,7 @@
 #include "host/render/sampling_control.h"
 #include "host/rerender/rerender_methods.h"
 #include "host/rerender/source_image.h"
+#include "host/util/world.h"
 #include "meshio/edit.h"
 
 #include <fmt/format.h>
@@ -201,8 +202,12 @@ void take_source(const RerenderCli& c, const SourceImage& src, Image& out) {
 
 namespace {
 
-int run_rerender(const RerenderCli& c) {
+int run_rerender(const RerenderCli& cli) {
     auto t_start = std::chrono::steady_clock::now();
+    world::refuse_clocks(cli.common.time_budget, cli.common.progressive);
+    // Under mpirun, rank 0 speaks and writes; the others render their share quietly.
+    RerenderCli c = cli;
+    if (world::rank() != 0) c.common.quiet = true;
     const CommonOptions& o = c.common;
     const RerenderMethodInfo& method = *find_rerender_method(c.method);
     const auto [n1, n2] = split_of(c, method);
@@ -231,6 +236,7 @@ int run_rerender(const RerenderCli& c) {
     // The EXR and its preview appear together or not at all (OutputSet): the final image, and
     // with --progressive each snapshot before it.
     auto write_outputs = [&](const Image& image) {
+        if (world::rank() != 0) return;
         OutputSet outputs;
         write_exr(e.exr, image, &outputs);
         write_png_srgb(png, image.layers[0].rgb, image.width, image.height, &outputs);
@@ -245,6 +251,7 @@ int run_rerender(const RerenderCli& c) {
                              : prepare_scene(e.t, nullptr, ov);
         DeviceScene scene = upload_scene(device, host);
         RerenderOptions ro = rerender_options(c, method, n1, n2);
+        world::fault_point();
         // The budget counts from here: the first sample (SamplingControl).
         SamplingControl control(o.time_budget, o.progressive);
         if (o.time_budget > 0 || o.progressive > 0) ro.control = &control;
@@ -270,15 +277,21 @@ int run_rerender(const RerenderCli& c) {
         summary = take_output(result, out);
     }
     out.half = o.half;
+    out.metadata["mltedit:ranks"] = std::to_string(world::size());
+    out.metadata["mltedit:reduced_bytes"] = std::to_string(world::reduced_bytes());
     warn_unrepresentable(out, e.exr);
     write_outputs(out);
     if (!o.quiet) {
         double total =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
         // The split reached (under --time) or the one asked for.
-        fmt::print(stderr, "wrote {} and {} ({}x{}, {} {}{}{}, total {:.2f} s)\n", e.exr, png,
+        fmt::print(stderr, "wrote {} and {} ({}x{}, {} {}{}{}, total {:.2f} s{})\n", e.exr, png,
                    out.width, out.height, c.method, out.metadata["mltedit:split"],
-                   summary.empty() ? "" : "; ", summary, total);
+                   summary.empty() ? "" : "; ", summary, total,
+                   world::distributed()
+                       ? fmt::format(", on {} ranks, {:.2f} MiB reduced", world::size(),
+                                     world::reduced_bytes() / 1048576.0)
+                       : "");
     }
     return 0;
 }

@@ -17,6 +17,7 @@
 #include "host/cli/rerender_cli.h"
 #include "host/cl/kernel_program.h"
 #include "host/util/image.h"
+#include "host/util/world.h"
 #include "host/render/sampling_control.h"
 #include "host/rerender/rerender.h"
 #include "meshio/atomic_file.h"
@@ -247,6 +248,8 @@ struct Session {
 };
 
 int run_session(RerenderCli& c) {
+    if (world::distributed())
+        throw std::runtime_error("mltedit session runs in one process; start it without mpirun");
     // Before any thread exists: the OpenCL runtime's threads inherit the mask.
     if (::pthread_sigmask(SIG_BLOCK, &Watch::mask(), nullptr) != 0)
         throw std::runtime_error("session: cannot block SIGINT/SIGTERM/SIGHUP");

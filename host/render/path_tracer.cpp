@@ -4,6 +4,7 @@
 #include "host/cl/device_memory.h"
 #include "host/cl/kernel_program.h"
 #include "host/util/progress.h"
+#include "host/util/world.h"
 
 #include <fmt/format.h>
 
@@ -19,6 +20,8 @@ PassesRun run_passes(Device& device, cl::Kernel& kernel, KernelArgs& args, size_
     Progress progress(label, quiet);
     auto t0 = std::chrono::steady_clock::now();
     LaunchPacer pacer(control, (uint64_t)per_pass, true);
+    // This rank's pixels (all of them in one process); the caller gathers the films.
+    const auto [first, last] = world::share(pixels);
     int done = 0;
     while (uint64_t units = pacer.next((uint64_t)(spp - done))) {
         auto t_pass = std::chrono::steady_clock::now();
@@ -27,8 +30,10 @@ PassesRun run_passes(Device& device, cl::Kernel& kernel, KernelArgs& args, size_
         pass.sample_begin = (uint)done;
         pass.samples = (uint)units;
         pass.rr = russian_roulette ? 1u : 0u;
+        pass.first = (uint)first;
+        pass.last = (uint)last;
         args.reset(pass_arg, pass);
-        run_kernel_1d(device, kernel, pixels);
+        if (last > first) run_kernel_1d(device, kernel, last - first);
         done += (int)units;
         pacer.launched(units, std::chrono::duration<double>(std::chrono::steady_clock::now() -
                                                             t_pass)
@@ -91,6 +96,11 @@ void resolve_pt(Device& device, const PtBuffers& b, size_t pixels, int spp, Rend
     device.queue().enqueueReadBuffer(b.m2, CL_TRUE, 0, m24.size() * sizeof(float), m24.data());
     device.queue().enqueueReadBuffer(b.nonfinite, CL_TRUE, 0, bad.size() * sizeof(uint32_t),
                                      bad.data());
+    // Each rank rendered its own pixels: the gather copies them, bit for bit.
+    world::gather_shares(mean4.data(), pixels, 4 * sizeof(float));
+    world::gather_shares(m24.data(), pixels, 4 * sizeof(float));
+    world::gather_shares(bad.data(), pixels, sizeof(uint32_t));
+    world::gather_shares(rays.data(), pixels, sizeof(uint32_t));
     img.mean.resize(pixels * 3);
     img.variance.resize(pixels * 3);
     const double n = spp;

@@ -5,6 +5,7 @@
 #include "host/render/estimators.h"
 #include "host/render/path_tracer.h"
 #include "host/util/progress.h"
+#include "host/util/world.h"
 #include "kernels/shared/core/rng.h"
 
 #include <fmt/format.h>
@@ -99,6 +100,7 @@ struct ChainRun {
     uint32_t splatted = 0; // mutations per chain run after the burn-in
 
   private:
+    size_t take_share(size_t n);
     void fill_params();
     std::vector<uint32_t> choose_starts(const std::vector<float>& pool);
     void init_chains();
@@ -259,7 +261,17 @@ std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool) {
     return start_index;
 }
 
+// This rank's share of n work-items as the launch range of p (host/util/world.h); the whole of
+// them in one process.
+size_t ChainRun::take_share(size_t n) {
+    auto [first, last] = world::share(n);
+    p.first = (uint)first;
+    p.last = (uint)last;
+    return last - first;
+}
+
 void ChainRun::init_chains() {
+    const size_t mine = take_share(chains);
     cl::Kernel ki(program, "mlt_init");
     KernelArgs(ki)
         .scene(scene)
@@ -269,12 +281,13 @@ void ChainRun::init_chains() {
         .buffer<float>(buf.u_cur)
         .buffer<ChainState>(buf.states)
         .done();
-    run_kernel_1d(device, ki, chains);
+    if (mine > 0) run_kernel_1d(device, ki, mine);
 }
 
 // I of every pool sample on the device, then b_k and the start states.
 void ChainRun::bootstrap() {
     auto t0 = Clock::now();
+    const size_t mine = take_share((size_t)K * boot);
     cl::Kernel kb(program, "mlt_bootstrap");
     KernelArgs(kb)
         .scene(scene)
@@ -282,10 +295,12 @@ void ChainRun::bootstrap() {
         .buffer<float>(buf.importance)
         .buffer<float>(buf.targets)
         .done();
-    run_kernel_1d(device, kb, (size_t)K * boot);
+    if (mine > 0) run_kernel_1d(device, kb, mine);
     std::vector<float> pool((size_t)K * boot);
     device.queue().enqueueReadBuffer(buf.targets, CL_TRUE, 0, pool.size() * sizeof(float),
                                      pool.data());
+    // Every rank gets the whole pool, so all choose the same start states.
+    world::gather_shares(pool.data(), pool.size(), sizeof(float));
     std::vector<uint32_t> start_index = choose_starts(pool);
     device.queue().enqueueWriteBuffer(buf.start, CL_TRUE, 0, chains * sizeof(uint32_t),
                                       start_index.data());
@@ -296,6 +311,7 @@ void ChainRun::bootstrap() {
 // The chains, in launches of about 2^20 mutations for the progress line.
 void ChainRun::run() {
     auto t0 = Clock::now();
+    const size_t mine = take_share(chains);
     cl::Kernel ks(program, "mlt_step");
     KernelArgs step_args(ks);
     step_args.scene(scene);
@@ -328,7 +344,7 @@ void ChainRun::run() {
                               : std::min(per_launch, o.burnin - done);
         if (p.mutations == 0) break;
         step_args.reset(params_arg, p);
-        run_kernel_1d(device, ks, chains);
+        if (mine > 0) run_kernel_1d(device, ks, mine);
         done += p.mutations;
         if (p.splat) {
             pacer.launched(p.mutations, seconds_since(t_launch));
@@ -360,6 +376,7 @@ void ChainRun::estimate_b(const std::vector<uint32_t>& counts, MltResult& r) {
     std::vector<ChainState> st(chains);
     device.queue().enqueueReadBuffer(buf.states, CL_TRUE, 0, st.size() * sizeof(ChainState),
                                      st.data());
+    world::gather_shares(st.data(), st.size(), sizeof(ChainState));
     r.b.resize(K);
     r.b_relvar.resize(K);
     for (int k = 0; k < K; ++k) {
@@ -390,6 +407,7 @@ void ChainRun::resolve_films(const std::vector<uint32_t>& counts, MltResult& r) 
     auto read = [&](const cl::Buffer& b, size_t n) {
         std::vector<cl_long> v(n);
         device.queue().enqueueReadBuffer(b, CL_TRUE, 0, n * sizeof(cl_long), v.data());
+        world::sum(v); // exact: the films are integers (mod 2^64), the ranks' chains disjoint
         return v;
     };
     std::vector<cl_long> fa = read(buf.film_a, film_len);
@@ -424,6 +442,7 @@ void ChainRun::resolve_moments(MltResult& r) {
     const size_t per_batch = (size_t)pixels * MLT_MOMENTS_PER_PIXEL;
     std::vector<cl_long> m(K * per_batch);
     device.queue().enqueueReadBuffer(buf.moments, CL_TRUE, 0, m.size() * sizeof(cl_long), m.data());
+    world::sum(m);
     r.moments.assign(K, std::vector<double>(per_batch));
     for (int k = 0; k < K; ++k) {
         double c = r.b[k] / r.spp_per_batch;
@@ -442,12 +461,14 @@ MltResult ChainRun::resolve(uint32_t splat_mutations) {
     std::vector<uint32_t> counts((size_t)chains * MLT_STAT_COUNT);
     device.queue().enqueueReadBuffer(buf.stats, CL_TRUE, 0, counts.size() * sizeof(uint32_t),
                                      counts.data());
+    world::sum(counts); // a chain's counters are zero on every rank but its own
     for (size_t i = 0; i < counts.size(); ++i)
         r.stats.counts[i % MLT_STAT_COUNT] += counts[i];
     resolve_films(counts, r);
     r.visits.resize(pixels);
     device.queue().enqueueReadBuffer(buf.visits, CL_TRUE, 0, pixels * sizeof(uint32_t),
                                      r.visits.data());
+    world::sum(r.visits);
     if (o.per_sample) resolve_moments(r);
     return r;
 }

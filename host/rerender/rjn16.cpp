@@ -3,6 +3,7 @@
 #include "host/cl/device_memory.h"
 #include "host/cl/kernel_program.h"
 #include "host/render/path_tracer.h"
+#include "host/util/world.h"
 
 #include <fmt/format.h>
 
@@ -78,8 +79,10 @@ Rjn16Samples render_rjn16_samples(Device& device, const cl::Program& program,
         s.spp = done;
         s.traces = 2ull * pixels * (uint64_t)done;
         std::vector<std::vector<float>> host(kAccumulators, std::vector<float>(pixels * 4));
-        for (int i = 0; i < kAccumulators; ++i)
+        for (int i = 0; i < kAccumulators; ++i) {
             device.queue().enqueueReadBuffer(acc[i], CL_TRUE, 0, bytes, host[i].data());
+            world::gather_shares(host[i].data(), pixels, 4 * sizeof(float)); // ranks' pixels
+        }
         resolve(host, pixels, done, s);
         return s;
     };

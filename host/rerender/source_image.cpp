@@ -1,4 +1,5 @@
 #include "host/rerender/source_image.h"
+#include "host/util/world.h"
 
 #include "host/render/path_tracer.h"
 #include "host/upload/scene_hash.h"
@@ -40,8 +41,11 @@ SourceImage render_and_cache(Device& device, const cl::Program& program, const H
     out.metadata["mltedit:spp"] = std::to_string(pt.spp);
     out.metadata["mltedit:integrator"] = "path";
     out.metadata["mltedit:russian_roulette"] = r.russian_roulette ? "on" : "off";
-    std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-    write_exr(path, out);
+    // Rank 0 caches it; under mpirun every rank already holds the gathered image.
+    if (world::rank() == 0) {
+        std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+        write_exr(path, out);
+    }
     SourceImage src;
     src.width = img.width;
     src.height = img.height;

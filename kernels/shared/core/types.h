@@ -221,6 +221,10 @@ typedef struct {
     uint sample_begin;
     uint samples;
     uint rr; // 1: Russian roulette (path_sampler.h) from dimension MLT_NUM_DIMS(max_depth) on
+    // The pixels [first, last) this launch renders, work-item i pixel first + i: all of them in
+    // one process, a rank's share under mpirun (host/util/world.h). A pixel's samples do not
+    // depend on who renders it.
+    uint first, last;
 } PtPass;
 
 // ------------------------------------------------------------------- Metropolis (PSSMLT) chains
@@ -231,7 +235,7 @@ typedef struct {
     2u // step 2: I = Q0 * importance[j], Q0 = (Y(C^h) + Y(C^f)) / 2;
        // splat C^f / Q0 into film A and C^h / Q0 into film B
 
-// Parameters of one launch of the chain kernels, 80 bytes.
+// Parameters of one launch of the chain kernels, 88 bytes.
 typedef struct {
     uint seed;
     uint target; // MLT_TARGET_*
@@ -257,6 +261,10 @@ typedef struct {
     // The bootstrap's raster strata: sample i of a batch lies in tile i mod (strata_w * strata_h)
     // of a strata_w x strata_h grid over the image (mlt_stratified_raster).
     uint strata_w, strata_h;
+    // The work-items [first, last) of this launch, work-item i index first + i (bootstrap pool
+    // samples, or chains): all of them in one process, a rank's share under mpirun. A chain's
+    // stream does not depend on who runs it.
+    uint first, last;
 } MltParams;
 
 // The moments film of `--variance per-sample`: per pixel, sums of w, w x^2, w y^2 and w x y over
@@ -334,8 +342,8 @@ typedef struct {
     X(TexImage, 16)                                                                                \
     X(Light, 80)                                                                                   \
     X(SceneInfo, 128)                                                                              \
-    X(PtPass, 16)                                                                                  \
-    X(MltParams, 80)                                                                               \
+    X(PtPass, 24)                                                                                  \
+    X(MltParams, 88)                                                                               \
     X(ChainState, 64)                                                                              \
     X(NlmParams, 32)
 
