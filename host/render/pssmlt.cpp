@@ -328,9 +328,10 @@ void ChainRun::run() {
         .buffer<uint32_t>(buf.visits)
         .buffer<cl_long>(buf.moments)
         .done();
+    // A two-scene state traces a path in each scene (mlt_evaluate): two traces per mutation.
     uint32_t per_launch = work_per_invocation(
         device.entry(), std::max<uint32_t>(1, (1u << 20) / (uint32_t)chains), scene.info.max_depth,
-        1);
+        scene.info.num_scenes);
     Progress progress("mlt", o.quiet);
     LaunchPacer pacer(o.control, per_launch);
     const bool timed = o.control && o.control->timed();
