@@ -154,7 +154,7 @@ struct Session {
     const RerenderCli& c;
     const RerenderMethodInfo& method;
     double n1, n2;
-    SceneDesc s;
+    const SceneDesc& s; // run_session's: the geometry is not copied
     std::string exr, png;
     Device& device;
     const cl::Program& program;

@@ -178,16 +178,10 @@ RerenderOutput rerender_ours(const RerenderInput& in, const RerenderOptions& o) 
         std::vector<float> sigma = filtered_sigma(in, o, cv, s2, o2);
         blend_three(in.source, cv, s2, sigma, o2);
     };
-    Step2Snapshot snapshot;
-    if (o.on_snapshot)
-        snapshot = [&](const Step2Result& s2, RerenderOutput& partial) {
-            finish(s2, partial);
-            o.on_snapshot(partial);
-        };
     Step2Result s2;
     {
         StageDeadline step2(o.control, 1.0, reserve);
-        s2 = run_step2_chain(in, o, importance, o.n2, "step 2", out, snapshot);
+        s2 = run_step2_chain(in, o, importance, o.n2, "step 2", out, finish);
     }
     auto t = StageClock::now();
     finish(s2, out);

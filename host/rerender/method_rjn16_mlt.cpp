@@ -12,16 +12,10 @@ RerenderOutput rerender_rjn16_mlt(const RerenderInput& in, const RerenderOptions
         blend_reuse_rerender(in, o, s.mean_d, s.mean_f, s.moments, r);
         r.cv = in.source; // no CV estimate: the layer shows H_M
     };
-    Step2Snapshot snapshot;
-    if (o.on_snapshot)
-        snapshot = [&](const Step2Result& s, RerenderOutput& partial) {
-            finish(s, partial);
-            o.on_snapshot(partial);
-        };
     Step2Result s;
     {
         StageDeadline chain(o.control, 1.0, blend_reserve_seconds(in, o.control));
-        s = run_step2_chain(in, o, q0_alone, o.n1 + o.n2, "rjn16-mlt chain", out, snapshot);
+        s = run_step2_chain(in, o, q0_alone, o.n1 + o.n2, "rjn16-mlt chain", out, finish);
     }
     finish(s, out);
     return out;

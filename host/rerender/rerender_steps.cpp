@@ -85,7 +85,7 @@ Step2Result step2_result(const RerenderInput& in, const MltOptions& m, const Mlt
 
 Step2Result run_step2_chain(const RerenderInput& in, const RerenderOptions& o,
                             const std::vector<float>& importance, double spp, const char* stage,
-                            RerenderOutput& out, const Step2Snapshot& snapshot) {
+                            RerenderOutput& out, const Step2Finish& finish) {
     auto t = StageClock::now();
     MltOptions m = o.mlt;
     m.target = MLT_TARGET_PAIR;
@@ -95,11 +95,12 @@ Step2Result run_step2_chain(const RerenderInput& in, const RerenderOptions& o,
     m.importance = importance;
     m.per_sample = o.variance == VarianceMode::PerSample;
     m.control = o.control;
-    if (snapshot)
+    if (o.on_snapshot && finish)
         m.on_snapshot = [&](const MltResult& part) {
             RerenderOutput partial = out;
             Step2Result s = step2_result(in, m, part, importance, partial);
-            snapshot(s, partial);
+            finish(s, partial);
+            o.on_snapshot(partial);
         };
     MltResult r = run_mlt(in.device, in.program, in.scene, m);
     Step2Result s = step2_result(in, m, r, importance, out);

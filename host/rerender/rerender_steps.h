@@ -54,12 +54,13 @@ struct Step2Result {
 // mutations per pixel on step 2's own streams (its estimates must be uncorrelated with step 1's
 // <D>). Sets out's reuse and re-render batches, the importance and samples layers, the
 // acceptance metadata and out.seconds[stage].
-// With options.control, `snapshot` gets the step-2 result so far and a copy of `out` updated
-// with it whenever a snapshot is due; mltedit:step2_spp records the mutations per pixel reached.
-using Step2Snapshot = std::function<void(const Step2Result&, RerenderOutput&)>;
+// With options.on_snapshot, whenever a snapshot is due, `finish` completes a copy of `out` from
+// the step-2 result so far (the method's blend) and options.on_snapshot gets it;
+// mltedit:step2_spp records the mutations per pixel reached.
+using Step2Finish = std::function<void(const Step2Result&, RerenderOutput&)>;
 Step2Result run_step2_chain(const RerenderInput& input, const RerenderOptions& options,
                             const std::vector<float>& importance, double spp, const char* stage,
-                            RerenderOutput& out, const Step2Snapshot& snapshot = {});
+                            RerenderOutput& out, const Step2Finish& finish = {});
 
 // The RJN16 baselines' blend: reuse = H_M + <D>, re-render = <F>, their 2x2 Σ NL-means filtered
 // with reuse as the guide, and the BLUE blend. Sets reuse, rerender, difference (<D>), the
