@@ -1,7 +1,7 @@
 // mesh_loader.cpp: PLY and OBJ through OpenMesh's readers into a polygon soup (see mesh_loader.h).
 #include "meshio/mesh_loader.h"
 
-#include "meshio/ply_header.h"
+#include "meshio/ply_check.h"
 
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -179,7 +179,7 @@ MeshData load_mesh_file(const std::string& path, const SourceLoc& where) {
     if (!std::filesystem::is_regular_file(path, ec))
         throw SceneError(where, "mesh file '" + path + "' does not exist");
 
-    if (ext == ".ply") check_ply_header(path, where); // before OpenMesh trusts it
+    if (ext == ".ply") check_ply_file(path, where); // before OpenMesh trusts it
 
     SoupImporter soup;
     std::string log;

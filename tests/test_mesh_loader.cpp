@@ -144,12 +144,12 @@ TEST_CASE("bad mesh files fail with the file and the Shape's location", "[mesh]"
     CHECK_THAT(error_of(dir.write("empty.ply", no_faces)), Catch::Contains("has no triangles"));
 
     // A body cut short: below what the header's counts need at the least, the header check
-    // says so; above it, OpenMesh's reader finds the end of the file.
+    // says so; above it, the body walk finds where the file ends.
     std::string truncated = binary_ply(false);
     truncated.resize(truncated.size() - 10);
     CHECK_THAT(error_of(dir.write("cut.ply", truncated)),
-               Catch::Contains("cannot read mesh file") &&
-                   Catch::Contains("(OpenMesh: Unexpected end of file while reading.)"));
+               Catch::Contains("cut.ply': face 1 (byte 470): list 'vertex_indices' of 3 items "
+                               "needs 12 bytes, but only 2 are left in the file"));
     truncated.resize(truncated.size() - 20);
     CHECK_THAT(error_of(dir.write("cut2.ply", truncated)),
                Catch::Contains("need at least 162 bytes, but only 160 follow it"));
@@ -228,6 +228,74 @@ TEST_CASE("PLY headers that do not end, or promise more than the file holds, are
                                                   "property float\nend_header\n0\n"),
                             30),
                Catch::Contains("header line 4: expected 'property TYPE NAME'"));
+}
+
+TEST_CASE("PLY bodies: list counts and values are checked before OpenMesh reads them",
+          "[mesh]") {
+    TempDir dir;
+    // Found by tests/fuzz: OpenMesh read the count "0-1" as 0, then a count from what followed,
+    // and allocated 2 GiB for it. The walk refuses the token, naming its line.
+    std::string fuzz = ascii_ply();
+    fuzz.replace(fuzz.find("3 1 4 2"), 7, "0-1\x8b 0 0 1");
+    CHECK_THAT(error_within(dir.write("fuzz.ply", fuzz), 30),
+               Catch::Contains("fuzz.ply': line 22: face 1: expected a list count for "
+                               "'vertex_indices', got '0-1\\x8b'"));
+    std::string negative = ascii_ply();
+    negative.replace(negative.find("3 1 4 2"), 7, "-3 1 4 2");
+    CHECK_THAT(error_within(dir.write("neg.ply", negative), 30),
+               Catch::Contains("line 22: face 1: list 'vertex_indices' has count -3: expected 0 "
+                               "to 255"));
+    std::string wide = ascii_ply();
+    wide.replace(wide.find("3 1 4 2"), 7, "300 1 4 2");
+    CHECK_THAT(error_within(dir.write("wide.ply", wide), 30),
+               Catch::Contains("has count 300: expected 0 to 255"));
+    std::string word = ascii_ply();
+    word.replace(word.find("\n1 0 0"), 6, "\n1 zero 0");
+    CHECK_THAT(error_within(dir.write("word.ply", word), 30),
+               Catch::Contains("line 17: vertex 1: expected a number for 'y', got 'zero'"));
+    std::string short_ascii = ascii_ply();
+    short_ascii.replace(short_ascii.find("3 1 4 2"), 7, "200 1 4 2");
+    CHECK_THAT(error_within(dir.write("long.ply", short_ascii), 30),
+               Catch::Contains("list 'vertex_indices' of 200 items, but only 6 bytes are left"));
+    // The last item needs no separator after it: a file without a final newline loads.
+    std::string no_newline = ascii_ply();
+    no_newline.pop_back();
+    CHECK(load_mesh_file(dir.write("nonl.ply", no_newline), kWhere).indices.size() == 9);
+    std::string cut_list = no_newline.substr(0, no_newline.size() - 2); // "3 1 4 2" -> "3 1 4"
+    CHECK_THAT(error_within(dir.write("cutlist.ply", cut_list), 30),
+               Catch::Contains("line 22: face 1: list 'vertex_indices' of 3 items, but only 3 "
+                               "bytes are left"));
+    // Within the header's estimate (two bytes a value), but a value short.
+    CHECK_THAT(error_within(dir.write("cutascii.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"
+                                                      "property float x\nend_header\n1 2" +
+                                                          std::string(10, ' ')),
+                            30),
+               Catch::Contains("the file ends in vertex 2 of 3 (property 'x'): it is truncated"));
+
+    // Binary: an int count, negative, or larger than the file.
+    auto int_count_ply = [](int count) {
+        std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"
+                        "property float x\nproperty float y\nproperty float z\n"
+                        "element face 1\nproperty list int int vertex_indices\nend_header\n";
+        for (int i = 0; i < 9; ++i)
+            put(s, float(i % 3 == i / 3), false);
+        put(s, count, false);
+        for (int v : {0, 1, 2})
+            put(s, v, false);
+        return s;
+    };
+    CHECK(load_mesh_file(dir.write("ok.ply", int_count_ply(3)), kWhere).indices.size() == 3);
+    CHECK_THAT(error_within(dir.write("bneg.ply", int_count_ply(-1)), 30),
+               Catch::Contains("face 0 (byte 203): list 'vertex_indices' has a negative count"));
+    CHECK_THAT(error_within(dir.write("bhuge.ply", int_count_ply(1 << 29)), 30),
+               Catch::Contains("list 'vertex_indices' of 536870912 items needs 2147483648 bytes, "
+                               "but only 12 are left"));
+    CHECK_THAT(error_within(dir.write("bfloat.ply",
+                                      "ply\nformat ascii 1.0\nelement vertex 0\nelement face 0\n"
+                                      "property list float int vertex_indices\nend_header\n"),
+                            30),
+               Catch::Contains("header line 5: a list count of type 'float': expected an integer "
+                               "type"));
 }
 
 TEST_CASE("OBJ: polygons triangulated, vertices split where texture coordinates differ", "[mesh]") {

@@ -1,4 +1,4 @@
-// fuzz_ply.cpp: libFuzzer target for mesh files: the PLY header check (meshio/ply_header.h) and,
+// fuzz_ply.cpp: libFuzzer target for mesh files: the PLY check (meshio/ply_check.h) and,
 // for what passes it, OpenMesh's reader behind it (meshio/mesh_loader.h). Every input must load or
 // be refused with a SceneError; a crash, sanitizer report, other exception, hang or runaway
 // allocation is a bug. The bytes go through a file because the loader reads files.
