@@ -148,18 +148,14 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
     for (uint k = 0; k < MLT_STAT_COUNT; ++k)
         count[k] = 0u;
     const int two_scenes = info.num_scenes == 2u;
+    const float log2_ratio = log2(p.s2 / p.s1);
 
     for (uint m = 0; m < p.mutations; ++m) {
         int large = rng_next(&rng) < p.p_large;
         if (large) {
-            for (uint d = 0; d < p.dims; ++d)
-                up[d] = rng_next(&rng);
+            mlt_uniform_all(up, p.dims, &rng);
         } else {
-            for (uint d = 0; d < p.dims; ++d) {
-                float u1 = rng_next(&rng);
-                float u2 = rng_next(&rng);
-                up[d] = mlt_mutate(uc[d], p.s1, p.s2, u1, u2);
-            }
+            mlt_mutate_all(uc, up, p.dims, &rng, p.s2, log2_ratio);
         }
         uint r = st.scene;
         int flip = 0;

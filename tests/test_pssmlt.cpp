@@ -3,6 +3,7 @@
 #include "tests/support/block_test.h"
 #include "host/render/estimators.h"
 #include "tests/support/render_harness.h"
+#include "kernels/shared/integrator/mlt_chain.h"
 
 #include <catch2/catch.hpp>
 
@@ -39,6 +40,36 @@ test::BlockTestResult check_matches_reference(const MltResult& mlt, const Render
 }
 
 } // namespace
+
+TEST_CASE("the small step: wrapped into [0, 1), log-uniform sizes in [s1, s2], undone by the "
+          "other direction bit", "[pssmlt][mutation]") {
+    // The kernel's mlt_mutate (kernels/shared/integrator/mlt_chain.h), on the host: the
+    // acceptance min(1, I'/I) is right only for a symmetric proposal, which the pairing of
+    // `bits` with `bits ^ 1` (equally likely) gives.
+    const float s1 = 1.0f / 1024, s2 = 1.0f / 16, L = std::log2(s2 / s1);
+    const int n = 200000;
+    int below_geometric_mean = 0;
+    for (int i = 0; i < n; ++i) {
+        const ulong bits = hash_bits(0x5eed, (uint)i);
+        const float x = hash_uniform(0xface, (uint)i);
+        const float y = mlt_mutate(x, s2, L, bits);
+        REQUIRE(y >= 0.0f);
+        REQUIRE(y < 1.0f);
+        double step = (double)y - x; // the move, unwrapped
+        if (step > 0.5) step -= 1.0;
+        if (step < -0.5) step += 1.0;
+        INFO("x " << x << " y " << y << " bits " << bits);
+        REQUIRE((step > 0) == ((bits & 1u) != 0));
+        REQUIRE(std::fabs(step) >= s1 * (1 - 1e-3));
+        REQUIRE(std::fabs(step) <= s2 * (1 + 1e-3));
+        below_geometric_mean += std::fabs(step) < std::sqrt((double)s1 * s2);
+        const float back = mlt_mutate(y, s2, L, bits ^ 1u);
+        double miss = std::fabs((double)back - x);
+        REQUIRE(std::fmin(miss, 1.0 - miss) < 1e-6);
+    }
+    // Log-uniform: half the steps below sqrt(s1 s2); a binomial z within 4.
+    CHECK(std::fabs(below_geometric_mean - 0.5 * n) < 4 * std::sqrt(0.25 * n));
+}
 
 TEST_CASE("PSSMLT and path tracing converge to the same image", "[pssmlt]") {
     SceneDesc box = test::cornell_box();

@@ -39,10 +39,32 @@ MLT_FN float u01_from_bits(ulong x) {
     return (float)(uint)(x >> 40) * (1.0f / 16777216.0f);
 }
 
+// The 64 bits of dimension d of the stream `key`.
+MLT_FN ulong hash_bits(ulong key, uint d) {
+    return mix64(key ^ ((ulong)(d + 1u) * 0xd1b54a32d192ed03UL));
+}
+
 // Dimension d of the stream `key`.
 MLT_FN float hash_uniform(ulong key, uint d) {
-    return u01_from_bits(mix64(key ^ ((ulong)(d + 1u) * 0xd1b54a32d192ed03UL)));
+    return u01_from_bits(hash_bits(key, d));
 }
+
+#ifdef __OPENCL_C_VERSION__
+// hash_bits(key, first + i) in lane i, for i = 0..3: the same arithmetic, the uint index wrapping
+// as the scalar one does.
+MLT_FN ulong4 hash_bits4(ulong key, uint first) {
+    const uint4 d = (uint4)(first) + (uint4)(1u, 2u, 3u, 4u);
+    ulong4 z = (ulong4)(key) ^ (convert_ulong4(d) * 0xd1b54a32d192ed03UL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9UL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebUL;
+    return z ^ (z >> 31);
+}
+
+// u01_from_bits in each lane.
+MLT_FN float4 u01_from_bits4(ulong4 x) {
+    return convert_float4(convert_uint4(x >> 40)) * (1.0f / 16777216.0f);
+}
+#endif
 
 // A sequential stream: the n-th draw is hash_uniform(key, n).
 typedef struct {
@@ -61,6 +83,11 @@ MLT_FN Rng rng_make(ulong key) {
 
 MLT_FN float rng_next(Rng* r) {
     return hash_uniform(r->key, r->counter++);
+}
+
+// Draw n of the stream as 64 bits, without advancing it (the caller advances past what it used).
+MLT_FN ulong rng_bits(const Rng* r, uint n) {
+    return hash_bits(r->key, n);
 }
 
 #endif // MLTEDIT_RNG_H

@@ -23,10 +23,14 @@
 #include "kernels/shared/core/types.h"
 #include "kernels/shared/core/vecmath.h"
 
-// Kelemen et al. 2002: a step of size s2 * (s1 / s2)^u1, up or down by u2, wrapped.
-MLT_FN float mlt_mutate(float x, float s1, float s2, float u1, float u2) {
-    float dv = s2 * exp(-log(s2 / s1) * u1);
-    if (u2 < 0.5f) {
+// Kelemen et al. 2002: a step of size s2 * (s1 / s2)^u, up or down, wrapped into [0, 1). One
+// 64-bit draw serves both choices: u is its top 24 bits, the direction its lowest bit (a full-
+// avalanche mixer makes them independent). log2_ratio = log2(s2 / s1), hoisted by the caller.
+// The move with the other direction bit undoes this one, so the proposal is symmetric whatever
+// the law of the step size: that is all the acceptance a = min(1, I'/I) needs.
+MLT_FN float mlt_mutate(float x, float s2, float log2_ratio, ulong bits) {
+    float dv = s2 * exp2(-log2_ratio * u01_from_bits(bits));
+    if ((bits & 1ul) != 0ul) {
         x += dv;
         if (x >= 1.0f) x -= 1.0f;
     } else {
@@ -111,6 +115,44 @@ MLT_FN void mlt_atomic_add64(__global long* p, long v) {
 #else
     atom_add(p, v);
 #endif
+}
+
+// The proposals of a step for every coordinate of a state, from the chain's stream: coordinate d
+// takes draw counter + d. Four coordinates at a time in vector types, lane for lane the same
+// arithmetic as the scalar tail. Issue 12: PoCL does not vectorise a work-item's own loops, and
+// the scalar loop, with two hashes and an exp per coordinate, was a fifth of PSSMLT's kernel time
+// on veach-mis; four-wide it is 7 %. Eight-wide measured slower than four (0.56 against 0.64 M
+// mutations/s, medians), and slowed the path tracing around it: 512-bit 64-bit multiplies, which
+// on this Xeon probably lower the core's clock (bench/results/throughput-issue12.md).
+// A large step: every coordinate uniform, as rng_next would draw them.
+MLT_FN void mlt_uniform_all(__global float* up, uint dims, Rng* r) {
+    const uint base = r->counter;
+    uint d = 0;
+    for (; d + 4u <= dims; d += 4u)
+        vstore4(u01_from_bits4(hash_bits4(r->key, base + d)), 0, up + d);
+    for (; d < dims; ++d)
+        up[d] = u01_from_bits(rng_bits(r, base + d));
+    r->counter = base + dims;
+}
+
+// A small step: mlt_mutate of every coordinate.
+MLT_FN void mlt_mutate_all(__global const float* uc, __global float* up, uint dims, Rng* r,
+                           float s2, float log2_ratio) {
+    const uint base = r->counter;
+    uint d = 0;
+    for (; d + 4u <= dims; d += 4u) {
+        const ulong4 z = hash_bits4(r->key, base + d);
+        const float4 dv = s2 * exp2(-log2_ratio * u01_from_bits4(z));
+        const int4 upward = convert_int4(z & 1ul) == 1;
+        float4 x = vload4(0, uc + d) + select(-dv, dv, upward);
+        x = select(x, x - 1.0f, x >= 1.0f); // only upward lanes can reach 1
+        x = select(x, x + 1.0f, x < 0.0f);  // only downward lanes can fall below 0
+        x = select((float4)(0.0f), x, x < 1.0f);
+        vstore4(x, 0, up + d);
+    }
+    for (; d < dims; ++d)
+        up[d] = mlt_mutate(uc[d], s2, log2_ratio, rng_bits(r, base + d));
+    r->counter = base + dims;
 }
 
 // Adds w * v to pixel `pixel` of a 3-channel fixed-point film.
