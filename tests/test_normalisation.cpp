@@ -76,3 +76,20 @@ TEST_CASE("the large steps shrink b's reported error", "[pssmlt]") {
     // The same chains splat the same paths: only the scale differs between the two.
     CHECK(all.film_a != pool.film_a);
 }
+
+TEST_CASE("the bootstrap pool holds at least --bootstrap samples and fewer than twice as many",
+          "[pssmlt]") {
+    // Each batch's share is rounded up to whole strata grids (ChainRun::plan); the EXR's
+    // mltedit:bootstrap reports the pool used.
+    SceneDesc box = test::cornell_box();
+    for (int requested : {8192, 1000, 3001}) {
+        MltOptions o = small_run(3);
+        o.spp = 2;
+        o.bootstrap = requested;
+        MltResult r = test::mlt_desc(box, nullptr, o, test::small_box());
+        INFO("requested " << requested << ", pool " << r.bootstrap);
+        CHECK(r.bootstrap >= (uint64_t)requested / o.batches * o.batches);
+        CHECK(r.bootstrap < 2 * (uint64_t)requested);
+        CHECK(r.bootstrap % o.batches == 0);
+    }
+}

@@ -215,6 +215,7 @@ void ChainRun::allocate() {
     res.height = (int)scene.info.height;
     res.batches = K;
     res.chains = chains;
+    res.bootstrap = (uint64_t)K * boot;
     res.spp_per_batch = (double)cpb * mpc / pixels;
     res.mutations = (uint64_t)chains * mpc;
     res.state_bytes = state_bytes;
@@ -497,6 +498,7 @@ void record_chain_metadata(const MltResult& r, bool two_scenes, const std::strin
         metadata[key + "acceptance_flip"] =
             fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_FLIP_PROPOSED));
     metadata[key + "clamped_splats"] = std::to_string(r.stats.counts[MLT_STAT_CLAMPED]);
+    metadata[key + "bootstrap"] = std::to_string(r.bootstrap);
     std::string bs;
     for (double b : r.b)
         bs += fmt::format("{}{:.6g}", bs.empty() ? "" : " ", b);

@@ -83,6 +83,7 @@ struct MltResult {
     std::vector<std::vector<double>> moments;
     uint64_t mutations = 0; // all batches
     int chains = 0;
+    uint64_t bootstrap = 0; // the pool, all batches: --bootstrap rounded up to whole strata grids
     MltStats stats;
     double seconds_bootstrap = 0, seconds_chains = 0;
     size_t state_bytes = 0; // device memory of chain state (sample vectors, states, stats)
