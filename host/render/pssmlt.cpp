@@ -127,11 +127,15 @@ void ChainRun::plan() {
         throw std::invalid_argument(
             fmt::format("--chains {} is not a multiple of --batches {}", chains, K));
     cpb = (uint32_t)(chains / K);
-    const double stream_limit = std::floor(4294967295.0 / (2.0 * dims + 4));
+    // Draws of a chain's counter stream per mutation (mlt_step): one per coordinate
+    // (mlt_mutate_all, mlt_uniform_all), the step kind, the scene or flip, the acceptance, and one
+    // spare.
+    const double draws = dims + 4.0;
+    const double stream_limit = std::floor(4294967295.0 / draws);
     // Under a time budget spp is a ceiling: one the streams cannot hold is lowered to theirs.
     const double planned = std::ceil(total / chains);
     mpc = (uint32_t)(o.control && o.control->timed() ? std::min(planned, stream_limit) : planned);
-    if ((double)mpc * (2.0 * dims + 4) >= 4294967296.0)
+    if ((double)mpc * draws >= 4294967296.0)
         throw std::invalid_argument(fmt::format(
             "{} mutations per chain exceed one chain's random stream: use more --chains", mpc));
     // The pool of each batch is stratified over a strata_w x strata_h grid of the image with as
