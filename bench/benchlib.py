@@ -244,6 +244,16 @@ class References:
              case.resolution, "--maxdepth", case.maxdepth, "--spp", self.diff_spp, "--seed", 3000])
 
 
+def guard_case():
+    """The CI guard's case: the Cornell box's gold edit at 64x64, maxdepth 5, with its committed
+    source H and reference R (bench/refs/README.md). Returns (case, H path, R path)."""
+    refs = os.path.join(ROOT, "bench", "refs")
+    case = Case("cornell-gold", "scenes/cornell-box/scene.pbrt",
+                "scenes/cornell-box/edits/tallbox-gold.pbrt", "64x64", 5)
+    return (case, os.path.join(refs, "H-cornell-64x64.exr"),
+            os.path.join(refs, "R-cornell-gold-64x64.exr"))
+
+
 def method_args(case, method, spp, source, seed):
     """mltedit arguments that render `method` ('pt', 'pssmlt', 'rjn16', 'rjn16-mlt', 'ours' or
     'ours N1:N2') of a case at `spp`."""

@@ -30,11 +30,7 @@ def main():
     ap.add_argument("--spp", type=int, default=256)
     args = ap.parse_args()
     m = bl.Mltedit(os.path.join(args.build, "mltedit"))
-    refs = os.path.join(bl.ROOT, "bench", "refs")
-    case = bl.Case("cornell-gold", "scenes/cornell-box/scene.pbrt",
-                   "scenes/cornell-box/edits/tallbox-gold.pbrt", "64x64", 5)
-    source = os.path.join(refs, "H-cornell-64x64.exr")
-    reference = os.path.join(refs, "R-cornell-gold-64x64.exr")
+    case, source, reference = bl.guard_case()
     sizes = args.sizes.split(",")
     results = {s: [] for s in sizes}
     with tempfile.TemporaryDirectory() as tmp:

@@ -195,11 +195,7 @@ def quick(args, m):
     Passes iff ours' mean RMSE over 3 seeds is below --quick-ratio x the best of the --baselines
     and, when rjn16 is not among them, below --quick-rjn16 x rjn16's (a regression bound: at
     64x64 ours only matches RJN16, see bench/README.md)."""
-    refs_dir = os.path.join(bl.ROOT, "bench", "refs")
-    case = bl.Case("cornell-gold", "scenes/cornell-box/scene.pbrt",
-                   "scenes/cornell-box/edits/tallbox-gold.pbrt", "64x64", 5)
-    H = os.path.join(refs_dir, "H-cornell-64x64.exr")
-    R = os.path.join(refs_dir, "R-cornell-gold-64x64.exr")
+    case, H, R = bl.guard_case()
     baselines = args.baselines.split(",")
     methods = sorted(set(baselines) | {"rjn16"}) + ["ours"]
     means = {}
