@@ -1,11 +1,11 @@
 // pssmlt.cl: Kelemen-style Metropolis chains in primary sample space, one chain per work-item,
 // single-scene (state u) or two-scene (state (u, r)), ALGORITHM.md §3. No barriers, no local
-// memory: chains are independent. Three kernels, run by host/render/pssmlt.cpp:
-//   mlt_bootstrap  I of bootstrap sample i of batch k (u and r from the stream (seed, k, i), the
-//                  raster dimensions stratified over the image)
-//   mlt_init       chain c starts at the bootstrap sample the host drew for it, replayed exactly
-//   mlt_step       `mutations` Metropolis steps per chain, splatting expected values and
-//                  counting the states each pixel holds (visits)
+// memory: chains are independent. Two kernels, run by host/render/pssmlt.cpp:
+//   mlt_start  init = 0: I of bootstrap sample i of batch k (u and r from the stream (seed, k, i),
+//              the raster dimensions stratified over the image); init = 1: chain c starts at the
+//              bootstrap sample the host drew for it, replayed exactly
+//   mlt_step   `mutations` Metropolis steps per chain, splatting expected values and counting
+//              the states each pixel holds (visits)
 #include "kernels/shared/integrator/mlt_chain.h"
 
 MLT_FN uint mlt_random_scene(float u) {
@@ -76,12 +76,26 @@ MLT_FN void mlt_splat_state(__global long* film_a, __global long* film_b, __glob
     if (p->per_sample) mlt_splat_moments(moments, pixel, x, y, w, p);
 }
 
-__kernel void mlt_bootstrap(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float* importance,
-                            __global float* target_out) {
+// One kernel for both uses of the bootstrap stream, so that the path sampler is compiled once
+// for them (a device compiles each kernel on its own: Mesa's llvmpipe takes minutes per copy).
+// init = 0: work-item id is bootstrap sample i of batch k, and its I goes to target_out[id].
+// init = 1: work-item id is chain c, which starts at pool sample start[c] of its batch: the same
+// sample replayed exactly (the same stream), its u into u_cur and its state into states.
+__kernel void mlt_start(MLT_SCENE_KERNEL_ARGS, MltParams p, uint init,
+                        __global const float* importance, __global const uint* start,
+                        __global float* target_out, __global float* u_cur,
+                        __global ChainState* states) {
     uint id = p.first + get_global_id(0);
     if (id >= p.last) return;
     SceneView sc = MLT_SCENE_VIEW();
-    uint batch = id / p.bootstrap_per_batch, i = id % p.bootstrap_per_batch;
+    uint batch, i;
+    if (init) {
+        batch = id / p.chains_per_batch;
+        i = start[id];
+    } else {
+        batch = id / p.bootstrap_per_batch;
+        i = id % p.bootstrap_per_batch;
+    }
     SampleSource src;
     src.stored = 0;
     src.key = rng_key(MLT_RNG_BOOTSTRAP, p.seed, batch, i);
@@ -89,31 +103,18 @@ __kernel void mlt_bootstrap(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const f
     uint pixel, nonfinite = 0u;
     float2 raster = mlt_stratified_raster(src.key, i, p.strata_w, p.strata_h);
     PathResult pr = mlt_evaluate(&sc, &p, &src, raster.x, raster.y, r, &pixel);
-    target_out[id] = mlt_checked_target(&p, &pr, mlt_importance(&p, importance, pixel), &nonfinite);
-}
-
-__kernel void mlt_init(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float* importance,
-                       __global const uint* start, __global float* u_cur,
-                       __global ChainState* states) {
-    uint c = p.first + get_global_id(0);
-    if (c >= p.last) return;
-    SceneView sc = MLT_SCENE_VIEW();
-    uint batch = c / p.chains_per_batch;
-    ulong key = rng_key(MLT_RNG_BOOTSTRAP, p.seed, batch, start[c]);
-    __global float* u = u_cur + (size_t)c * p.dims;
-    float2 raster = mlt_stratified_raster(key, start[c], p.strata_w, p.strata_h);
+    float I = mlt_checked_target(&p, &pr, mlt_importance(&p, importance, pixel), &nonfinite);
+    if (!init) {
+        target_out[id] = I;
+        return;
+    }
+    __global float* u = u_cur + (size_t)id * p.dims;
     u[0] = raster.x;
     u[1] = raster.y;
     for (uint d = 2; d < p.dims; ++d)
-        u[d] = hash_uniform(key, d);
-    uint r = info.num_scenes == 2u ? mlt_random_scene(hash_uniform(key, p.dims)) : 0u;
-    SampleSource src;
-    src.stored = u;
-    src.key = 0;
-    uint pixel, nonfinite = 0u;
-    PathResult pr = mlt_evaluate(&sc, &p, &src, u[0], u[1], r, &pixel);
+        u[d] = hash_uniform(src.key, d);
     ChainState st;
-    st.target = mlt_checked_target(&p, &pr, mlt_importance(&p, importance, pixel), &nonfinite);
+    st.target = I;
     st.c_s[0] = pr.c[0].x, st.c_s[1] = pr.c[0].y, st.c_s[2] = pr.c[0].z;
     st.c_t[0] = pr.c[1].x, st.c_t[1] = pr.c[1].y, st.c_t[2] = pr.c[1].z;
     st.pixel = pixel;
@@ -121,7 +122,7 @@ __kernel void mlt_init(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
     st.rng_counter = 0u;
     st.large_sum = st.large_comp = 0.0f;
     st.pad[0] = st.pad[1] = st.pad[2] = st.pad[3] = 0u;
-    states[c] = st;
+    states[id] = st;
 }
 
 __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float* importance,

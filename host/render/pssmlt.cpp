@@ -277,12 +277,14 @@ size_t ChainRun::take_share(size_t n) {
 
 void ChainRun::init_chains() {
     const size_t mine = take_share(chains);
-    cl::Kernel ki(program, "mlt_init");
+    cl::Kernel ki(program, "mlt_start");
     KernelArgs(ki)
         .scene(scene)
         .value(p)
+        .value<cl_uint>(1) // init: chain c from pool sample start[c]
         .buffer<float>(buf.importance)
         .buffer<uint32_t>(buf.start)
+        .buffer<float>(buf.targets)
         .buffer<float>(buf.u_cur)
         .buffer<ChainState>(buf.states)
         .done();
@@ -293,12 +295,16 @@ void ChainRun::init_chains() {
 void ChainRun::bootstrap() {
     auto t0 = Clock::now();
     const size_t mine = take_share((size_t)K * boot);
-    cl::Kernel kb(program, "mlt_bootstrap");
+    cl::Kernel kb(program, "mlt_start");
     KernelArgs(kb)
         .scene(scene)
         .value(p)
+        .value<cl_uint>(0) // bootstrap: I of every pool sample
         .buffer<float>(buf.importance)
+        .buffer<uint32_t>(buf.start)
         .buffer<float>(buf.targets)
+        .buffer<float>(buf.u_cur)
+        .buffer<ChainState>(buf.states)
         .done();
     if (mine > 0) run_kernel_1d(device, kb, mine);
     std::vector<float> pool((size_t)K * boot);
