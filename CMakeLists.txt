@@ -156,6 +156,11 @@ foreach(src ${TEST_SOURCES})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
                        "MLTEDIT_CACHE_DIR=${MLTEDIT_TEST_CACHE};POCL_CACHE_DIR=${MLTEDIT_TEST_CACHE}/pocl;RUSTICL_ENABLE=llvmpipe;MESA_SHADER_CACHE_DIR=${MLTEDIT_TEST_CACHE}/mesa")
 endforeach()
+# llvmpipe compiles each kernel at its first launch; with its LLVM optimisation passes that took
+# minutes per chain kernel, most of the suite's time on an empty shader cache. test_devices
+# checks what the kernels compute there, not how fast, so it asks Mesa to skip those passes
+# (GALLIVM_PERF=nopt; Mesa's code generation still runs). README, Devices, gives the figures.
+set_property(TEST test_devices APPEND PROPERTY ENVIRONMENT "GALLIVM_PERF=nopt")
 # test_mpi exits 77 (skipped, with a notice) in a build without MPI or without mpirun.
 set_tests_properties(test_mpi PROPERTIES SKIP_RETURN_CODE 77)
 
