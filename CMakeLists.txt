@@ -149,18 +149,27 @@ foreach(src ${TEST_SOURCES})
   add_executable(${name} ${src} $<TARGET_OBJECTS:catch_main>)
   target_link_libraries(${name} PRIVATE mltedit_test_support)
   add_dependencies(${name} mltedit)
-  add_test(NAME ${name} COMMAND ${name})
+  if(name STREQUAL "test_devices")
+    # Two processes, so that llvmpipe's compiles of the two programs run side by side.
+    add_test(NAME test_devices_path COMMAND ${name} "rusticl: path tracing*")
+    add_test(NAME test_devices_chains COMMAND ${name} "~rusticl: path tracing*")
+    set(ctest_names test_devices_path test_devices_chains)
+  else()
+    add_test(NAME ${name} COMMAND ${name})
+    set(ctest_names ${name})
+  endif()
   # Tests write only to temporary folders: mltedit's kernel and source caches and PoCL's own
   # kernel cache too. RUSTICL_ENABLE shows Mesa's rusticl device to test_devices (the default
   # device stays PoCL's), and Mesa's shader cache goes to the scratch folder with the others.
-  set_tests_properties(${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
+  set_tests_properties(${ctest_names} PROPERTIES TIMEOUT 900 ENVIRONMENT
                        "MLTEDIT_CACHE_DIR=${MLTEDIT_TEST_CACHE};POCL_CACHE_DIR=${MLTEDIT_TEST_CACHE}/pocl;RUSTICL_ENABLE=llvmpipe;MESA_SHADER_CACHE_DIR=${MLTEDIT_TEST_CACHE}/mesa")
 endforeach()
 # llvmpipe compiles each kernel at its first launch; with its LLVM optimisation passes that took
 # minutes per chain kernel, most of the suite's time on an empty shader cache. test_devices
 # checks what the kernels compute there, not how fast, so it asks Mesa to skip those passes
 # (GALLIVM_PERF=nopt; Mesa's code generation still runs). README, Devices, gives the figures.
-set_property(TEST test_devices APPEND PROPERTY ENVIRONMENT "GALLIVM_PERF=nopt")
+set_property(TEST test_devices_path test_devices_chains APPEND PROPERTY ENVIRONMENT
+             "GALLIVM_PERF=nopt")
 # test_mpi exits 77 (skipped, with a notice) in a build without MPI or without mpirun.
 set_tests_properties(test_mpi PROPERTIES SKIP_RETURN_CODE 77)
 

@@ -43,11 +43,24 @@ const std::string kEdits = MLTEDIT_SOURCE_DIR "/scenes/cornell-box/edits/";
 // shader cache keeps them, keyed by the program. So the programs here are exactly those the CLI
 // builds for `rerender --source` (the chains and NL-means) and for `render --integrator path`,
 // and the CLI runs below reuse them.
+// CTest runs the path-tracing case and the chain cases as two processes (test_devices_path,
+// test_devices_chains), so the two compiles run side by side; each builds only its program.
 struct SecondDevice {
     std::string spec; // as --device takes it
     std::unique_ptr<Device> device;
-    cl::Program program;      // pssmlt.cl and nlmeans.cl, as rerender with --source builds
-    cl::Program path_program; // path_tracer.cl, as render --integrator path builds
+    // pssmlt.cl and nlmeans.cl, as rerender with --source builds
+    const cl::Program& program() {
+        if (!chains_()) chains_ = build_kernel_program(*device, {"pssmlt.cl", "nlmeans.cl"});
+        return chains_;
+    }
+    // path_tracer.cl, as render --integrator path builds
+    const cl::Program& path_program() {
+        if (!path_()) path_ = build_kernel_program(*device, {"path_tracer.cl"});
+        return path_;
+    }
+
+  private:
+    cl::Program chains_, path_;
 };
 
 SecondDevice* second_device() {
@@ -62,8 +75,6 @@ SecondDevice* second_device() {
         auto s = std::make_unique<SecondDevice>();
         s->spec = spec;
         s->device = std::make_unique<Device>(spec);
-        s->program = build_kernel_program(*s->device, {"pssmlt.cl", "nlmeans.cl"});
-        s->path_program = build_kernel_program(*s->device, {"path_tracer.cl"});
         return s;
     }();
     if (!d)
@@ -111,8 +122,8 @@ TEST_CASE("rusticl: path tracing is deterministic and agrees with PoCL", "[devic
     pt.spp = 64;
     pt.seed = 3;
     pt.quiet = true;
-    RenderedImage a = render_path_traced(*d->device, d->path_program, scene, pt);
-    RenderedImage b = render_path_traced(*d->device, d->path_program, scene, pt);
+    RenderedImage a = render_path_traced(*d->device, d->path_program(), scene, pt);
+    RenderedImage b = render_path_traced(*d->device, d->path_program(), scene, pt);
     CHECK(same_bits({a.mean, a.variance}, {b.mean, b.variance}));
     CHECK(a.nonfinite_samples == 0);
     RenderedImage ref = test::render_desc(box, 256, 4, test::small_box()); // PoCL, another seed
@@ -133,14 +144,14 @@ TEST_CASE("rusticl: PSSMLT and the difference chain agree with PoCL", "[devices]
     {
         INFO("pssmlt");
         DeviceScene scene = upload_scene(*d->device, prepare_scene(s, nullptr, test::small_box()));
-        MltResult a = run_mlt(*d->device, d->program, scene, chains(MLT_TARGET_LUMINANCE, 5));
+        MltResult a = run_mlt(*d->device, d->program(), scene, chains(MLT_TARGET_LUMINANCE, 5));
         CHECK(a.stats.counts[MLT_STAT_NONFINITE] == 0);
         check_blocks(a.film_a, hs.mean, hs.variance);
     }
     {
         INFO("difference");
         DeviceScene scene = upload_scene(*d->device, prepare_scene(s, &t, test::small_box()));
-        MltResult a = run_mlt(*d->device, d->program, scene, chains(MLT_TARGET_DIFFERENCE, 6));
+        MltResult a = run_mlt(*d->device, d->program(), scene, chains(MLT_TARGET_DIFFERENCE, 6));
         std::vector<float> mean(hs.mean.size()), var(hs.mean.size());
         for (size_t i = 0; i < mean.size(); ++i) {
             mean[i] = ft.mean[i] - hs.mean[i];
@@ -166,7 +177,7 @@ TEST_CASE("rusticl: a rerender's estimates agree with PoCL", "[devices]") {
     o.mlt.batches = 8;
     o.mlt.chains = 256;
     o.mlt.bootstrap = 16384;
-    RerenderOutput a = rerender(*d->device, d->program, scene, src, o);
+    RerenderOutput a = rerender(*d->device, d->program(), scene, src, o);
     // The re-render estimate <F>_k against PT(T); the reuse estimate shares H_M across batches,
     // so H_M's variance joins the reference's.
     check_blocks(a.rerender_batches, ref.mean, ref.variance);
