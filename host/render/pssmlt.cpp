@@ -103,7 +103,7 @@ struct ChainRun {
     size_t take_share(size_t n);
     void fill_params();
     std::vector<uint32_t> choose_starts(const std::vector<float>& pool);
-    void init_chains();
+    void run_start(cl_uint init, size_t n); // mlt_start: the pool (init 0) or the starts (1)
     void estimate_b(const std::vector<uint32_t>& counts, MltResult& r);
     void resolve_films(const std::vector<uint32_t>& counts, MltResult& r);
     void resolve_moments(MltResult& r);
@@ -275,38 +275,28 @@ size_t ChainRun::take_share(size_t n) {
     return last - first;
 }
 
-void ChainRun::init_chains() {
-    const size_t mine = take_share(chains);
-    cl::Kernel ki(program, "mlt_start");
-    KernelArgs(ki)
+// mlt_start over this rank's share of n work-items: init 0, the pool's I values into
+// buf.targets; init 1, the chains' start states from buf.start.
+void ChainRun::run_start(cl_uint init, size_t n) {
+    const size_t mine = take_share(n);
+    cl::Kernel k(program, "mlt_start");
+    KernelArgs(k)
         .scene(scene)
         .value(p)
-        .value<cl_uint>(1) // init: chain c from pool sample start[c]
+        .value<cl_uint>(init)
         .buffer<float>(buf.importance)
         .buffer<uint32_t>(buf.start)
         .buffer<float>(buf.targets)
         .buffer<float>(buf.u_cur)
         .buffer<ChainState>(buf.states)
         .done();
-    if (mine > 0) run_kernel_1d(device, ki, mine);
+    if (mine > 0) run_kernel_1d(device, k, mine);
 }
 
 // I of every pool sample on the device, then b_k and the start states.
 void ChainRun::bootstrap() {
     auto t0 = Clock::now();
-    const size_t mine = take_share((size_t)K * boot);
-    cl::Kernel kb(program, "mlt_start");
-    KernelArgs(kb)
-        .scene(scene)
-        .value(p)
-        .value<cl_uint>(0) // bootstrap: I of every pool sample
-        .buffer<float>(buf.importance)
-        .buffer<uint32_t>(buf.start)
-        .buffer<float>(buf.targets)
-        .buffer<float>(buf.u_cur)
-        .buffer<ChainState>(buf.states)
-        .done();
-    if (mine > 0) run_kernel_1d(device, kb, mine);
+    run_start(0, (size_t)K * boot);
     std::vector<float> pool((size_t)K * boot);
     device.queue().enqueueReadBuffer(buf.targets, CL_TRUE, 0, pool.size() * sizeof(float),
                                      pool.data());
@@ -315,7 +305,7 @@ void ChainRun::bootstrap() {
     std::vector<uint32_t> start_index = choose_starts(pool);
     device.queue().enqueueWriteBuffer(buf.start, CL_TRUE, 0, chains * sizeof(uint32_t),
                                       start_index.data());
-    init_chains();
+    run_start(1, chains);
     res.seconds_bootstrap = seconds_since(t0);
 }
 
