@@ -12,7 +12,6 @@ per size: mean RMSE x 10^2 +- its standard error over the seeds, the median wall
 product error^2 x time (lower is better at equal time). `default` runs without --bootstrap. The
 pool actually used (each batch's share rounded up to whole strata grids) is in the EXR as
 mltedit:step1_bootstrap and mltedit:step2_bootstrap."""
-import argparse
 import os
 import statistics
 import sys
@@ -23,8 +22,7 @@ import benchlib as bl  # noqa: E402
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--build", default=os.environ.get("BUILD_DIR", os.path.join(bl.ROOT, "build")))
+    ap = bl.parser(__doc__)
     ap.add_argument("--sizes", default="default,25000,50000,200000,400000")
     ap.add_argument("--seeds", type=int, default=6)
     ap.add_argument("--spp", type=int, default=256)
