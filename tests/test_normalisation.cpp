@@ -91,5 +91,9 @@ TEST_CASE("the bootstrap pool holds at least --bootstrap samples and fewer than 
         CHECK(r.bootstrap >= (uint64_t)requested / o.batches * o.batches);
         CHECK(r.bootstrap < 2 * (uint64_t)requested);
         CHECK(r.bootstrap % o.batches == 0);
+        // A share of at most one sample per pixel fits one grid, rounded up by less than a row
+        // of tiles (32 at most here): not to two grids, which would double the pool's cost.
+        const uint64_t share = (uint64_t)requested / o.batches;
+        if (share <= 32 * 32) CHECK(r.bootstrap < (share + 32) * o.batches);
     }
 }

@@ -138,13 +138,15 @@ void ChainRun::plan() {
     if ((double)mpc * draws >= 4294967296.0)
         throw std::invalid_argument(fmt::format(
             "{} mutations per chain exceed one chain's random stream: use more --chains", mpc));
-    // The pool of each batch is stratified over a strata_w x strata_h grid of the image with as
-    // many tiles as it has samples (at most one per pixel), then rounded up to whole grids.
+    // The pool of each batch is stratified over a strata_w x strata_h grid of the image with at
+    // least as many tiles as it has samples (at most one per pixel), then rounded up to whole
+    // grids. The grid is rounded up, not down: a grid just short of the share would double the
+    // pool (12 432 tiles for a share of 12 500 at 128x128 made it 24 864, 0.27 s per step).
     const int pool = o.bootstrap > 0 ? o.bootstrap : default_bootstrap_count(pixels);
     const uint32_t want = (uint32_t)std::max(1, pool / K);
     const double W = info.width, H = info.height;
-    p.strata_w = (uint32_t)std::clamp(std::floor(std::sqrt(want * W / H)), 1.0, W);
-    p.strata_h = (uint32_t)std::clamp(std::floor((double)want / p.strata_w), 1.0, H);
+    p.strata_w = (uint32_t)std::clamp(std::ceil(std::sqrt(want * W / H)), 1.0, W);
+    p.strata_h = (uint32_t)std::clamp(std::ceil((double)want / p.strata_w), 1.0, H);
     const uint32_t grid = p.strata_w * p.strata_h;
     boot = (want + grid - 1) / grid * grid;
     if (!o.importance.empty() && o.importance.size() != pixels)
