@@ -44,15 +44,20 @@ MLT_FN float mlt_checked_target(const MltParams* p, PathResult* pr, float imp, u
 }
 
 // Splats the state (c_s, c_t, I) at `pixel` with weight w, as ALGORITHM.md §4 prescribes per
-// target: c / I, (C^f - C^h) / I, or C^f / Q0 and C^h / Q0, each times m = I / (I + lambda b'),
+// target: c / I, (C^f - C^h) / I, or C^f / Q0 and C^h / Q0, each times m = I / (I + lambda b' q),
 // the balance heuristic between the chain and the large steps of §3.1 (m = 1 when lambda_b = 0,
-// plain Kelemen). With lambda_b > 0 the same splat times m again goes into film S, the first-order
-// sensitivity to b' that the host's correction (b-hat_k / b' - 1) S multiplies (§3.1, step 2).
+// plain Kelemen). q is the large steps' density at the state's pixel relative to uniform: 1, or
+// q_j when they are drawn by importance (§3.1 with the large-step density lambda q instead of
+// lambda: the chain gives the integral of pi C / (pi + lambda q), the large steps that of
+// lambda q C / (pi + lambda q), together that of C). With lambda_b > 0 the same splat times m
+// again goes into film S, the first-order sensitivity to b' that the host's correction
+// (b-hat_k / b' - 1) S multiplies (§3.1, step 2): d/db' of b' C / (I + lambda b' q) is
+// C I / (I + lambda b' q)^2, the splat times m.
 MLT_FN void mlt_splat_state(__global long* film_a, __global long* film_b, __global long* film_s,
                             __global long* moments, const MltParams* p, uint pixel, float3 c_s,
-                            float3 c_t, float I, float imp, float w, uint* clamped) {
+                            float3 c_t, float I, float imp, float q, float w, uint* clamped) {
     if (!(w > 0.0f) || !(I > 0.0f)) return;
-    const float m = p->lambda_b > 0.0f ? I / (I + p->lambda_b) : 1.0f;
+    const float m = p->lambda_b > 0.0f ? I / (I + p->lambda_b * q) : 1.0f;
     const int pair = p->target == MLT_TARGET_PAIR;
     float3 x, y = (float3)(0.0f);
     if (p->target == MLT_TARGET_LUMINANCE) {
@@ -78,11 +83,14 @@ MLT_FN void mlt_splat_state(__global long* film_a, __global long* film_b, __glob
 
 // One kernel for both uses of the bootstrap stream, so that the path sampler is compiled once
 // for them (a device compiles each kernel on its own: Mesa's llvmpipe takes minutes per copy).
-// init = 0: work-item id is bootstrap sample i of batch k, and its I goes to target_out[id].
+// init = 0: work-item id is bootstrap sample i of batch k, and its I goes to target_out[id]; with
+// large_by_importance, also q_j of its pixel to target_out[pool + id] (the host's variance of a
+// large step's I / q, for the weights of b-hat_k).
 // init = 1: work-item id is chain c, which starts at pool sample start[c] of its batch: the same
 // sample replayed exactly (the same stream), its u into u_cur and its state into states.
 __kernel void mlt_start(MLT_SCENE_KERNEL_ARGS, MltParams p, uint init,
-                        __global const float* importance, __global const uint* start,
+                        __global const float* importance, __global const uint* pixel_cdf,
+                        __global const uint* start,
                         __global float* target_out, __global float* u_cur,
                         __global ChainState* states) {
     uint id = p.first + get_global_id(0);
@@ -106,6 +114,10 @@ __kernel void mlt_start(MLT_SCENE_KERNEL_ARGS, MltParams p, uint init,
     float I = mlt_checked_target(&p, &pr, mlt_importance(&p, importance, pixel), &nonfinite);
     if (!init) {
         target_out[id] = I;
+        if (p.large_by_importance) {
+            const uint pool = p.bootstrap_per_batch * (p.chains / p.chains_per_batch);
+            target_out[pool + id] = mlt_pixel_density(pixel_cdf, p.pixels, pixel);
+        }
         return;
     }
     __global float* u = u_cur + (size_t)id * p.dims;
@@ -126,7 +138,7 @@ __kernel void mlt_start(MLT_SCENE_KERNEL_ARGS, MltParams p, uint init,
 }
 
 __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float* importance,
-                       __global float* u_cur, __global float* u_prop, __global ChainState* states,
+                       __global const uint* pixel_cdf, __global float* u_cur, __global float* u_prop, __global ChainState* states,
                        __global long* film_a, __global long* film_b, __global long* film_s,
                        __global uint* stats, __global uint* visits, __global long* moments) {
     uint c = p.first + get_global_id(0);
@@ -155,6 +167,16 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
         int large = rng_next(&rng) < p.p_large;
         if (large) {
             mlt_uniform_all(up, p.dims, &rng);
+            if (p.large_by_importance) {
+                // The pixel from the importance (the mutation's spare draw), the raster
+                // position uniform within it from u0 and u1.
+                const uint j =
+                    mlt_sample_pixel(pixel_cdf, p.pixels, (uint)(rng_bits(&rng, rng.counter) >> 32));
+                ++rng.counter;
+                const float below_one = 0.99999994f;
+                up[0] = fmin(((float)(j % info.width) + up[0]) / (float)info.width, below_one);
+                up[1] = fmin(((float)(j / info.width) + up[1]) / (float)info.height, below_one);
+            }
         } else {
             mlt_mutate_all(uc, up, p.dims, &rng, p.s2, log2_ratio);
         }
@@ -176,11 +198,22 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
         float imp = mlt_importance(&p, importance, pixel);
         float I = mlt_checked_target(&p, &pr, imp, &count[MLT_STAT_NONFINITE]);
         count[MLT_STAT_RAYS] += pr.rays;
-        float a = st.target > 0.0f ? fmin(1.0f, I / st.target) : 1.0f;
+        // The large steps' densities at the proposal's and the current state's pixels, relative
+        // to uniform: 1 unless they are drawn by importance.
+        float q_y = 1.0f, q_x = 1.0f;
+        if (p.large_by_importance) {
+            q_y = mlt_pixel_density(pixel_cdf, p.pixels, pixel);
+            q_x = mlt_pixel_density(pixel_cdf, p.pixels, st.pixel);
+        }
+        // Small steps are symmetric: min(1, I' / I). A large step drawn with density q is an
+        // independence proposal: min(1, I' q(x) / (I q(y))), the same when q = 1.
+        const float ratio = large ? (I * q_x) / (st.target * q_y) : I / st.target;
+        float a = st.target > 0.0f ? fmin(1.0f, ratio) : 1.0f;
         if (large) {
-            // An independent uniform sample of I: into b-hat_k (ALGORITHM.md §3.1), summed in
-            // the chain's order (deterministic), Kahan-compensated.
-            float yk = I - st.large_comp;
+            // An independent sample of I / q, q its density relative to uniform, whose mean is
+            // mean(I): into b-hat_k (ALGORITHM.md §3.1), summed in the chain's order
+            // (deterministic), Kahan-compensated.
+            float yk = I / q_y - st.large_comp;
             float t = st.large_sum + yk;
             st.large_comp = (t - st.large_sum) - yk;
             st.large_sum = t;
@@ -190,12 +223,12 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
             // Expected-value splats of both states (ALGORITHM.md §3); under §3.1 a large step's
             // proposal also counts as an independent sample: weight a + 1.
             float wy = a + (large && p.lambda_b > 0.0f ? 1.0f : 0.0f);
-            mlt_splat_state(fa, fb, fs, fm, &p, pixel, pr.c[0], pr.c[1], I, imp, wy,
+            mlt_splat_state(fa, fb, fs, fm, &p, pixel, pr.c[0], pr.c[1], I, imp, q_y, wy,
                             &count[MLT_STAT_CLAMPED]);
             float3 cs = (float3)(st.c_s[0], st.c_s[1], st.c_s[2]);
             float3 ct = (float3)(st.c_t[0], st.c_t[1], st.c_t[2]);
             mlt_splat_state(fa, fb, fs, fm, &p, st.pixel, cs, ct, st.target,
-                            mlt_importance(&p, importance, st.pixel), 1.0f - a,
+                            mlt_importance(&p, importance, st.pixel), q_x, 1.0f - a,
                             &count[MLT_STAT_CLAMPED]);
         }
 

@@ -3,10 +3,12 @@
 #include "tests/support/block_test.h"
 #include "host/render/estimators.h"
 #include "tests/support/render_harness.h"
+#include "tests/support/stats.h"
 #include "kernels/shared/integrator/mlt_chain.h"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace mltedit;
@@ -69,6 +71,58 @@ TEST_CASE("the small step: wrapped into [0, 1), log-uniform sizes in [s1, s2], u
     }
     // Log-uniform: half the steps below sqrt(s1 s2); a binomial z within 4.
     CHECK(std::fabs(below_geometric_mean - 0.5 * n) < 4 * std::sqrt(0.25 * n));
+}
+
+TEST_CASE("importance-drawn large steps: the pixel CDF, its sampler and its density agree",
+          "[pssmlt][importance]") {
+    // importance_pixel_cdf (host) and the kernels' mlt_sample_pixel / mlt_pixel_density
+    // (mlt_chain.h, on the host): pixel j is drawn with probability q_j / pixels, q_j
+    // proportional to the importance, and never zero.
+    SECTION("no CDF where the large steps must stay uniform") {
+        CHECK(importance_pixel_cdf({}).empty());
+        CHECK(importance_pixel_cdf(std::vector<float>(64, 1.0f)).empty());
+        CHECK(importance_pixel_cdf({1.0f, -1.0f, 2.0f}).empty());
+        CHECK(importance_pixel_cdf({1.0f, NAN, 2.0f}).empty());
+        CHECK(importance_pixel_cdf({0.0f, 0.0f}).empty());
+    }
+    SECTION("widths in proportion, none zero, the total below 2^32") {
+        std::vector<float> w = {0.0f, 1e-12f, 1.0f, 3.0f, 0.5f};
+        std::vector<uint32_t> cdf = importance_pixel_cdf(w);
+        REQUIRE(cdf.size() == w.size());
+        const double total = cdf.back();
+        CHECK(total <= 4294967295.0);
+        for (size_t j = 0; j < w.size(); ++j) {
+            const double width = (double)cdf[j] - (j ? (double)cdf[j - 1] : 0.0);
+            CHECK(width >= 1);
+            CHECK(width / total == Approx(w[j] / 4.5).margin(2.0 / total));
+            const float q = mlt_pixel_density(cdf.data(), (uint)w.size(), (uint)j);
+            CHECK(q == Approx(width * w.size() / total).epsilon(1e-6));
+        }
+    }
+    SECTION("the sampler draws each pixel with its width's probability (chi-square)") {
+        const uint pixels = 97;
+        std::vector<float> w(pixels);
+        for (uint j = 0; j < pixels; ++j)
+            w[j] = j % 7 == 0 ? 0.0f : 0.1f + (float)((j * 37) % 11); // zeros, and a 100:1 range
+        std::vector<uint32_t> cdf = importance_pixel_cdf(w);
+        REQUIRE(cdf.size() == pixels);
+        const int n = 2000000;
+        std::vector<double> observed(pixels + 1, 0.0), expected(pixels + 1, 0.0);
+        for (int i = 0; i < n; ++i) {
+            const uint j =
+                mlt_sample_pixel(cdf.data(), pixels, (uint)(hash_bits(0x9e37, (uint)i) >> 32));
+            observed[std::min(j, pixels)] += 1; // the last cell: out of range, expected never
+        }
+        CHECK(observed[pixels] == 0);
+        for (uint j = 0; j < pixels; ++j)
+            expected[j] = n * (double)mlt_pixel_density(cdf.data(), pixels, j) / pixels;
+        stats::Chi2Result c = stats::chi2_test(observed, expected);
+        INFO("chi2 " << c.statistic << " dof " << c.dof << " p " << c.p_value);
+        CHECK(c.p_value > 1e-3);
+        // The zero-importance pixels have width 1 in 2^31: with 2 x 10^6 draws, none is drawn.
+        for (uint j = 0; j < pixels; j += 7)
+            CHECK(observed[j] == 0);
+    }
 }
 
 TEST_CASE("PSSMLT and path tracing converge to the same image", "[pssmlt]") {

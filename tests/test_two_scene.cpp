@@ -176,6 +176,51 @@ TEST_CASE("the two-scene chain's h and f shares reproduce PT(S) and PT(T)", "[tw
     }
 }
 
+TEST_CASE("with large steps drawn by a strongly uneven importance, the pair chain still "
+          "reproduces PT(S) and PT(T)",
+          "[two-scene][importance]") {
+    // Step 2's target Q0 w_j with w a 40:1 step between the image's left quarter and the rest
+    // (bright where the importance is high, as step 2's is), large steps drawn in proportion to
+    // w (MltParams.large_by_importance): an independence proposal, accepted with
+    // min(1, I' q(x) / (I q(y))), whose splats weigh the chain against density lambda q (§3.1).
+    // Dividing film j by w_j (step 2's resolve) must give PT(T) and PT(S) everywhere: a wrong
+    // acceptance, weight or b-hat_k from the large steps' I / q would bias one side of the step.
+    SceneDesc s = test::cornell_box();
+    SceneDesc t = with_material(s, "TallBox", conductor(0.2f));
+    RenderedImage hs = test::render_desc(s, 512, 211, small());
+    RenderedImage ft = test::render_desc(t, 512, 212, small());
+    MltOptions o = chain_options(MLT_TARGET_PAIR, 31);
+    // A small pool (128 samples a batch), so that b-hat_k leans on the large steps' I / q.
+    o.bootstrap = 2048;
+    o.importance.assign(32 * 32, 0.025f);
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 8; ++x)
+            o.importance[y * 32 + x] = 1.0f;
+    MltResult pair = test::mlt_desc(s, &t, o, small());
+    REQUIRE(pair.large_by_importance);
+    CHECK(pair.stats.counts[MLT_STAT_CLAMPED] == 0);
+    auto per_w = [&](std::vector<std::vector<float>> films) {
+        for (auto& f : films)
+            for (size_t i = 0; i < f.size(); ++i)
+                f[i] /= o.importance[i / 3];
+        return films;
+    };
+    for (auto [batches, ref, name] :
+         {std::tuple{per_w(pair.film_b), &hs, "H (film B / w) vs PT(S)"},
+          std::tuple{per_w(pair.film_a), &ft, "F (film A / w) vs PT(T)"}}) {
+        INFO(name);
+        test::BlockTestResult blocks =
+            test::block_t_test(batches, ref->mean, ref->variance, 32, 32, 8, 0.01);
+        INFO(blocks.first_failure);
+        CHECK(blocks.tested >= 40);
+        CHECK(blocks.failures == 0);
+        test::BlockTestResult mean =
+            test::image_mean_t_test(batches, ref->mean, ref->variance, 0.01);
+        INFO(mean.first_failure);
+        CHECK(mean.failures == 0);
+    }
+}
+
 namespace {
 
 // Appends `m` to the material table (no shape uses it yet) and returns its index.

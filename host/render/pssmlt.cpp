@@ -52,6 +52,29 @@ int quick_bootstrap_count(uint32_t pixels) {
     return std::min(default_bootstrap_count(pixels), (int)std::max<uint32_t>(16384, pixels / 2));
 }
 
+std::vector<uint32_t> importance_pixel_cdf(const std::vector<float>& importance) {
+    if (importance.empty()) return {};
+    double sum = 0;
+    bool constant = true;
+    for (float w : importance) {
+        if (!std::isfinite(w) || w < 0) return {};
+        sum += w;
+        constant = constant && w == importance[0];
+    }
+    if (constant || !(sum > 0)) return {};
+    // At most 2^31 + pixels < 2^32 in all: --resolution allows at most 715 827 882 pixels.
+    const double scale = std::ldexp(1.0, 31) / sum;
+    std::vector<uint32_t> cdf(importance.size());
+    uint64_t total = 0;
+    for (size_t j = 0; j < importance.size(); ++j) {
+        total += std::max<uint64_t>(1, (uint64_t)std::floor(importance[j] * scale));
+        if (total > 0xffffffffull)
+            throw std::invalid_argument("the importance image has too many pixels for a pixel CDF");
+        cdf[j] = (uint32_t)total;
+    }
+    return cdf;
+}
+
 double MltResult::b_relative_error() const {
     if (b_relvar.empty()) return 0;
     double sum = 0;
@@ -64,7 +87,7 @@ namespace {
 
 // The device memory of one run: chain state (counted in MltResult::state_bytes) and the films.
 struct ChainBuffers {
-    cl::Buffer importance, targets, start, u_cur, u_prop, states, stats, film_a, film_b, film_s,
+    cl::Buffer importance, pixel_cdf, targets, start, u_cur, u_prop, states, stats, film_a, film_b, film_s,
         visits, moments;
 };
 
@@ -84,8 +107,10 @@ struct ChainRun {
     std::vector<double> pool_sum; // per batch, over its bootstrap pool
     // Pooled over all batches' pools, per sample: Var(I) (what a large step's I has) and the
     // stratified pool's variance (collapsed strata, from pairs of neighbouring tiles), for the
-    // weights of b-hat_k (estimate_b), and mean(I).
-    double var_iid = 0, var_stratified = 0, pool_mean = 0;
+    // weights of b-hat_k (estimate_b), and mean(I). var_large: a large step's, of I / q, which
+    // is var_iid for uniform large steps (q = 1).
+    double var_iid = 0, var_stratified = 0, pool_mean = 0, var_large = 0;
+    std::vector<uint32_t> pixel_cdf; // importance_pixel_cdf, when the large steps use it
     ChainBuffers buf;
     MltResult res;
 
@@ -152,6 +177,7 @@ void ChainRun::plan() {
     if (!o.importance.empty() && o.importance.size() != pixels)
         throw std::invalid_argument("importance image has the wrong size");
     pair = o.target == MLT_TARGET_PAIR;
+    if (pair && o.large_step_importance) pixel_cdf = importance_pixel_cdf(o.importance);
     fill_params();
 }
 
@@ -178,6 +204,7 @@ void ChainRun::fill_params() {
     // Moments are bounded by splat_bound^2 per splat (mlt_splat_moments).
     double max_moment_scale = max_scale / p.splat_bound;
     p.per_sample = o.per_sample ? 1u : 0u;
+    p.large_by_importance = pixel_cdf.empty() ? 0u : 1u;
     p.moment_scale =
         (float)std::ldexp(1.0, std::min(40, (int)std::floor(std::log2(max_moment_scale))));
 }
@@ -198,15 +225,22 @@ void ChainRun::allocate() {
          {"the per-sample moments", moments_len * sizeof(cl_long)},
          {"the primary samples", 2 * u_len * sizeof(float)},
          {"the chain states", (size_t)chains * sizeof(ChainState)},
-         {"the bootstrap pool", (size_t)K * boot * sizeof(float)},
-         {"the importance and visits", pixels * (sizeof(float) + sizeof(uint32_t))}},
+         {"the bootstrap pool", (size_t)K * boot * sizeof(float) * (p.large_by_importance + 1)},
+         {"the importance, its pixel CDF and visits",
+          pixels * (sizeof(float) + 2 * sizeof(uint32_t))}},
         "a smaller --resolution, fewer --batches (each has its films)");
     size_t bytes = 0, state_bytes = 0;
     buf.importance = device_buffer<float>(device, pixels, bytes);
     std::vector<float> imp = o.importance.empty() ? std::vector<float>(pixels, 1.0f) : o.importance;
     device.queue().enqueueWriteBuffer(buf.importance, CL_TRUE, 0, pixels * sizeof(float),
                                       imp.data());
-    buf.targets = device_buffer<float>(device, (size_t)K * boot, bytes);
+    buf.pixel_cdf = device_buffer<uint32_t>(device, pixel_cdf.size(), bytes);
+    if (!pixel_cdf.empty())
+        device.queue().enqueueWriteBuffer(buf.pixel_cdf, CL_TRUE, 0,
+                                          pixel_cdf.size() * sizeof(uint32_t), pixel_cdf.data());
+    // With importance-drawn large steps the pool's second half holds each sample's q_j.
+    buf.targets =
+        device_buffer<float>(device, (size_t)K * boot * (p.large_by_importance + 1), bytes);
     buf.start = device_buffer<uint32_t>(device, chains, state_bytes);
     buf.u_cur = device_buffer<float>(device, u_len, state_bytes);
     buf.u_prop = device_buffer<float>(device, u_len, state_bytes);
@@ -225,6 +259,7 @@ void ChainRun::allocate() {
     res.spp_per_batch = (double)cpb * mpc / pixels;
     res.mutations = (uint64_t)chains * mpc;
     res.state_bytes = state_bytes;
+    res.large_by_importance = p.large_by_importance != 0;
 }
 
 // Per batch k: b_k = |R| mean(I) over its pool, and each chain's start drawn from the pool in
@@ -264,6 +299,16 @@ std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool) {
     res.b_weights = R * pool_mean;
     var_iid = std::max(0.0, all2 / n_all - pool_mean * pool_mean);
     var_stratified = pairs / n_all;
+    var_large = var_iid;
+    if (p.large_by_importance) {
+        // Var(I / q) under the large steps' density q = E_uniform[I^2 / q] - mean(I)^2, from
+        // the uniform pool and each sample's q_j (mlt_start's second half of the pool).
+        const size_t n = (size_t)K * boot;
+        double s = 0;
+        for (size_t i = 0; i < n; ++i)
+            s += (double)pool[i] * pool[i] / pool[n + i];
+        var_large = std::max(0.0, s / n_all - pool_mean * pool_mean);
+    }
     p.lambda_b = o.large_step_mis ? (float)(o.p_large * all / ((double)K * boot)) : 0.0f;
     return start_index;
 }
@@ -287,6 +332,7 @@ void ChainRun::run_start(cl_uint init, size_t n) {
         .value(p)
         .value<cl_uint>(init)
         .buffer<float>(buf.importance)
+        .buffer<uint32_t>(buf.pixel_cdf)
         .buffer<uint32_t>(buf.start)
         .buffer<float>(buf.targets)
         .buffer<float>(buf.u_cur)
@@ -299,11 +345,14 @@ void ChainRun::run_start(cl_uint init, size_t n) {
 void ChainRun::bootstrap() {
     auto t0 = Clock::now();
     run_start(0, (size_t)K * boot);
-    std::vector<float> pool((size_t)K * boot);
+    std::vector<float> pool((size_t)K * boot * (p.large_by_importance + 1));
     device.queue().enqueueReadBuffer(buf.targets, CL_TRUE, 0, pool.size() * sizeof(float),
                                      pool.data());
-    // Every rank gets the whole pool, so all choose the same start states.
-    world::gather_shares(pool.data(), pool.size(), sizeof(float));
+    // Every rank gets the whole pool, so all choose the same start states. Each half (I, and q
+    // with importance-drawn large steps) is filled at this rank's share of the pool's indices.
+    const size_t n_pool = (size_t)K * boot;
+    for (size_t half = 0; half < pool.size() / n_pool; ++half)
+        world::gather_shares(pool.data() + half * n_pool, n_pool, sizeof(float));
     std::vector<uint32_t> start_index = choose_starts(pool);
     device.queue().enqueueWriteBuffer(buf.start, CL_TRUE, 0, chains * sizeof(uint32_t),
                                       start_index.data());
@@ -321,6 +370,7 @@ void ChainRun::run() {
     const size_t params_arg = step_args.index_of_next();
     step_args.value(p)
         .buffer<float>(buf.importance)
+        .buffer<uint32_t>(buf.pixel_cdf)
         .buffer<float>(buf.u_cur)
         .buffer<float>(buf.u_prop)
         .buffer<ChainState>(buf.states)
@@ -392,7 +442,7 @@ void ChainRun::estimate_b(const std::vector<uint32_t>& counts, MltResult& r) {
             }
         // Precisions (inverse variances of the two means); a zero variance takes all the weight.
         double prec_pool = var_stratified > 0 ? boot / var_stratified : HUGE_VAL;
-        double prec_large = n_large > 0 && var_iid > 0 ? n_large / var_iid : 0;
+        double prec_large = n_large > 0 && var_large > 0 ? n_large / var_large : 0;
         double w_large = std::isinf(prec_pool) ? 0 : prec_large / (prec_pool + prec_large);
         double mean = (1 - w_large) * pool_sum[k] / boot;
         if (w_large > 0) mean += w_large * large / n_large;
@@ -501,6 +551,7 @@ void record_chain_metadata(const MltResult& r, bool two_scenes, const std::strin
             fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_FLIP_PROPOSED));
     metadata[key + "clamped_splats"] = std::to_string(r.stats.counts[MLT_STAT_CLAMPED]);
     metadata[key + "bootstrap"] = std::to_string(r.bootstrap);
+    metadata[key + "large_step_pixels"] = r.large_by_importance ? "importance" : "uniform";
     std::string bs;
     for (double b : r.b)
         bs += fmt::format("{}{:.6g}", bs.empty() ? "" : " ", b);

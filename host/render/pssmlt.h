@@ -39,6 +39,10 @@ struct MltOptions {
     // independent. Both off: plain Kelemen with b_k from the pool alone (§3).
     bool large_step_mis = true;
     bool b_from_large_steps = true;
+    // MLT_TARGET_PAIR with an importance that is not constant: large steps draw their pixel in
+    // proportion to it (an independence proposal, MltParams.large_by_importance) instead of
+    // uniformly. Off: uniform large steps, as rjn16-mlt's constant importance always has.
+    bool large_step_importance = true;
     uint32_t burnin = 0; // mutations per chain run before the first splat
     // Russian roulette in the chains (path_sampler.h): the states then carry max_depth more
     // dimensions, one per bounce. Off by default (--rr auto): at the chains' depths it costs
@@ -84,6 +88,7 @@ struct MltResult {
     uint64_t mutations = 0; // all batches
     int chains = 0;
     uint64_t bootstrap = 0; // the pool, all batches: --bootstrap rounded up to whole strata grids
+    bool large_by_importance = false; // large steps drew their pixel by the importance
     MltStats stats;
     double seconds_bootstrap = 0, seconds_chains = 0;
     size_t state_bytes = 0; // device memory of chain state (sample vectors, states, stats)
@@ -101,6 +106,13 @@ int default_bootstrap_count(uint32_t pixels);
 // not given: half a sample per pixel, at least 16384, at most the default. Its b is rougher at
 // first; b-hat_k's large-step part (ALGORITHM.md §3.1) takes over as the chains run.
 int quick_bootstrap_count(uint32_t pixels);
+
+// The integer widths of the large steps' pixel choice (MltParams.large_by_importance), cumulated:
+// entry j = sum of widths 0..j, each width max(1, floor(2^31 importance_j / sum)), so that every
+// pixel can be drawn and the total stays below 2^32 for any image mltedit accepts. Empty when the
+// importance is empty, constant, or has a negative, non-finite or zero sum: then the large steps
+// stay uniform.
+std::vector<uint32_t> importance_pixel_cdf(const std::vector<float>& importance);
 
 // One run of the chains: check the options and size the run, allocate the device buffers,
 // bootstrap (b_k and the start states), run the chains, resolve the films into MltResult.

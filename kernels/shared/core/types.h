@@ -235,7 +235,7 @@ typedef struct {
     2u // step 2: I = Q0 * importance[j], Q0 = (Y(C^h) + Y(C^f)) / 2;
        // splat C^f / Q0 into film A and C^h / Q0 into film B
 
-// Parameters of one launch of the chain kernels, 88 bytes.
+// Parameters of one launch of the chain kernels, 92 bytes.
 typedef struct {
     uint seed;
     uint target; // MLT_TARGET_*
@@ -265,6 +265,10 @@ typedef struct {
     // samples, or chains): all of them in one process, a rank's share under mpirun. A chain's
     // stream does not depend on who runs it.
     uint first, last;
+    // 1: a large step draws its pixel j with probability q_j / pixels from the integer widths of
+    // pixel_cdf (the step-2 importance), uniformly within it, an independence proposal accepted
+    // with min(1, I' q(x) / (I q(y))) (mlt_step; README "Chains"). 0: the raster uniform, q = 1.
+    uint large_by_importance;
 } MltParams;
 
 // The moments film of `--variance per-sample`: per pixel, sums of w, w x^2, w y^2 and w x y over
@@ -279,8 +283,9 @@ typedef struct {
     uint pixel;       // j(u) of the current state
     uint scene;       // r of the current state (two-scene mode), else 0
     uint rng_counter; // draws used so far from the chain's stream rng_key3(seed, batch, chain)
-    // Sums over the chain's large-step proposals, each an independent uniform sample of I
-    // (ALGORITHM.md §3.1): sum I, Kahan-compensated by large_comp, for b-hat_k.
+    // Sums over the chain's large-step proposals, each an independent sample of I / q with mean
+    // mean(I) (ALGORITHM.md §3.1; q = 1 for uniform large steps): sum I / q, Kahan-compensated
+    // by large_comp, for b-hat_k.
     float large_sum, large_comp;
     uint pad[4];
 } ChainState;
@@ -343,7 +348,7 @@ typedef struct {
     X(Light, 80)                                                                                   \
     X(SceneInfo, 128)                                                                              \
     X(PtPass, 24)                                                                                  \
-    X(MltParams, 88)                                                                               \
+    X(MltParams, 92)                                                                               \
     X(ChainState, 64)                                                                              \
     X(NlmParams, 32)
 

@@ -58,6 +58,30 @@ MLT_FN float2 mlt_stratified_raster(ulong key, uint i, uint gw, uint gh) {
     return make_float2(fmin(u0, below_one), fmin(u1, below_one));
 }
 
+// Importance-sampled large steps (MltParams.large_by_importance): pixel_cdf[j] is the sum of the
+// integer widths of pixels 0..j (host: importance_pixel_cdf), T = pixel_cdf[pixels - 1] their
+// total. A large step picks pixel j with probability width_j / T: the first j with
+// pixel_cdf[j] > t, t = floor(bits * T / 2^32) for 32 uniform bits.
+MLT_FN uint mlt_sample_pixel(MLT_GLOBAL const uint* pixel_cdf, uint pixels, uint bits) {
+    const uint t = (uint)(((ulong)bits * (ulong)pixel_cdf[pixels - 1u]) >> 32);
+    uint lo = 0u, hi = pixels - 1u;
+    while (lo < hi) {
+        const uint mid = lo + (hi - lo) / 2u;
+        if (pixel_cdf[mid] > t)
+            hi = mid;
+        else
+            lo = mid + 1u;
+    }
+    return lo;
+}
+
+// q_j: the density of that choice over the raster, relative to uniform (its mean over the
+// pixels is 1), width_j * pixels / T. Every width is at least 1, so q_j > 0 everywhere.
+MLT_FN float mlt_pixel_density(MLT_GLOBAL const uint* pixel_cdf, uint pixels, uint j) {
+    const uint below = j > 0u ? pixel_cdf[j - 1u] : 0u;
+    return (float)(pixel_cdf[j] - below) * ((float)pixels / (float)pixel_cdf[pixels - 1u]);
+}
+
 // Pixel index j(u) of raster position (u0 * width, u1 * height).
 MLT_FN uint mlt_pixel(const SceneInfo* info, float u0, float u1) {
     uint x = (uint)(u0 * (float)info->width);
