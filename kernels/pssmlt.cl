@@ -83,15 +83,13 @@ MLT_FN void mlt_splat_state(__global long* film_a, __global long* film_b, __glob
 
 // One kernel for both uses of the bootstrap stream, so that the path sampler is compiled once
 // for them (a device compiles each kernel on its own: Mesa's llvmpipe takes minutes per copy).
-// init = 0: work-item id is bootstrap sample i of batch k, and its I goes to target_out[id]; with
-// large_by_importance, also q_j of its pixel to target_out[pool + id] (the host's variance of a
-// large step's I / q, for the weights of b-hat_k).
+// init = 0: work-item id is bootstrap sample i of batch k: its I goes to target_out[id], its pixel
+// to pixel_out[id] (for the large steps' pixel density and the variance of their I / q).
 // init = 1: work-item id is chain c, which starts at pool sample start[c] of its batch: the same
 // sample replayed exactly (the same stream), its u into u_cur and its state into states.
 __kernel void mlt_start(MLT_SCENE_KERNEL_ARGS, MltParams p, uint init,
-                        __global const float* importance, __global const uint* pixel_cdf,
-                        __global const uint* start,
-                        __global float* target_out, __global float* u_cur,
+                        __global const float* importance, __global const uint* start,
+                        __global float* target_out, __global uint* pixel_out, __global float* u_cur,
                         __global ChainState* states) {
     uint id = p.first + get_global_id(0);
     if (id >= p.last) return;
@@ -114,10 +112,7 @@ __kernel void mlt_start(MLT_SCENE_KERNEL_ARGS, MltParams p, uint init,
     float I = mlt_checked_target(&p, &pr, mlt_importance(&p, importance, pixel), &nonfinite);
     if (!init) {
         target_out[id] = I;
-        if (p.large_by_importance) {
-            const uint pool = p.bootstrap_per_batch * (p.chains / p.chains_per_batch);
-            target_out[pool + id] = mlt_pixel_density(pixel_cdf, p.pixels, pixel);
-        }
+        pixel_out[id] = pixel;
         return;
     }
     __global float* u = u_cur + (size_t)id * p.dims;
@@ -138,7 +133,8 @@ __kernel void mlt_start(MLT_SCENE_KERNEL_ARGS, MltParams p, uint init,
 }
 
 __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float* importance,
-                       __global const uint* pixel_cdf, __global float* u_cur, __global float* u_prop, __global ChainState* states,
+                       __global const uint* pixel_cdf, __global float* u_cur,
+                       __global float* u_prop, __global ChainState* states,
                        __global long* film_a, __global long* film_b, __global long* film_s,
                        __global uint* stats, __global uint* visits, __global long* moments) {
     uint c = p.first + get_global_id(0);

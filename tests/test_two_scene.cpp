@@ -85,7 +85,13 @@ std::vector<float> check_difference_matches_pt(const SceneDesc& source, const Sc
     reference_difference(source, target, ref_mean, ref_var);
     MltOptions o = chain_options(MLT_TARGET_DIFFERENCE, seed);
     o.russian_roulette = russian_roulette;
+    // Large steps by the pool's map of I (--large-step-pixels pool): the difference tests
+    // check that option for every kind of edit; uniform large steps are the pair tests' and
+    // the pipeline's default.
+    o.large_step_pixels = LargeStepPixels::Pool;
     MltResult d = test::mlt_desc(source, &target, o, small());
+    // Every edit here changes the image, so the large steps are drawn by the pool's map of I.
+    CHECK(d.large_by_importance);
     CHECK(d.stats.counts[MLT_STAT_NONFINITE] == 0);
     CHECK(d.stats.counts[MLT_STAT_CLAMPED] == 0);
     test::BlockTestResult blocks = test::block_t_test(d.film_a, ref_mean, ref_var, 32, 32, 8, 0.01);
@@ -190,6 +196,7 @@ TEST_CASE("with large steps drawn by a strongly uneven importance, the pair chai
     RenderedImage hs = test::render_desc(s, 512, 211, small());
     RenderedImage ft = test::render_desc(t, 512, 212, small());
     MltOptions o = chain_options(MLT_TARGET_PAIR, 31);
+    o.large_step_pixels = LargeStepPixels::Importance;
     // A small pool (128 samples a batch), so that b-hat_k leans on the large steps' I / q.
     o.bootstrap = 2048;
     o.importance.assign(32 * 32, 0.025f);

@@ -129,6 +129,17 @@ void add_mlt_options(CLI::App& sub, MltOptions& o) {
            "default) or plain (Kelemen's expected values only)")
         ->check(CLI::IsMember({"mis", "plain"}));
     sub.add_option_function<std::string>(
+           "--large-step-pixels",
+           [&o](const std::string& v) {
+               o.large_step_pixels = v == "importance" ? LargeStepPixels::Importance
+                                     : v == "pool"     ? LargeStepPixels::Pool
+                                                       : LargeStepPixels::Uniform;
+           },
+           "Where the two-scene chains' large steps land: uniform (default), pool (the "
+           "difference chain's in proportion to a block map of its bootstrap pool) or "
+           "importance (also step 2's, in proportion to its pixel factor)")
+        ->check(CLI::IsMember({"uniform", "pool", "importance"}));
+    sub.add_option_function<std::string>(
            "--b-from",
            [&o](const std::string& v) { o.b_from_large_steps = v == "all"; },
            "Samples that estimate the normalisation b: all (bootstrap and every large step; "

@@ -57,12 +57,6 @@ void add_rerender_options(CLI::App& sub, RerenderCli& c) {
                    "Ours: step 2's pixel factor adds K x the source's standard error to Y|D~| "
                    "(default 0.25)")
         ->check(finite_number(true));
-    sub.add_option_function<std::string>(
-           "--large-step-pixels",
-           [&c](const std::string& v) { c.mlt.large_step_importance = v == "importance"; },
-           "Ours: where step 2's large steps land: importance (a pixel drawn in proportion to "
-           "step 2's pixel factor, an independence proposal; default) or uniform")
-        ->check(CLI::IsMember({"importance", "uniform"}));
 }
 
 // N1 and N2 from --split and --spp (default 256, half and half), checked against the method.

@@ -52,7 +52,8 @@ int quick_bootstrap_count(uint32_t pixels) {
     return std::min(default_bootstrap_count(pixels), (int)std::max<uint32_t>(16384, pixels / 2));
 }
 
-std::vector<uint32_t> importance_pixel_cdf(const std::vector<float>& importance) {
+std::vector<uint32_t> importance_pixel_cdf(const std::vector<float>& importance,
+                                           double uniform_share) {
     if (importance.empty()) return {};
     double sum = 0;
     bool constant = true;
@@ -63,11 +64,13 @@ std::vector<uint32_t> importance_pixel_cdf(const std::vector<float>& importance)
     }
     if (constant || !(sum > 0)) return {};
     // At most 2^31 + pixels < 2^32 in all: --resolution allows at most 715 827 882 pixels.
-    const double scale = std::ldexp(1.0, 31) / sum;
+    const double one = std::ldexp(1.0, 31), n = (double)importance.size();
+    const double s = std::clamp(uniform_share, 0.0, 1.0);
     std::vector<uint32_t> cdf(importance.size());
     uint64_t total = 0;
     for (size_t j = 0; j < importance.size(); ++j) {
-        total += std::max<uint64_t>(1, (uint64_t)std::floor(importance[j] * scale));
+        const double share = (1 - s) * importance[j] / sum + s / n;
+        total += std::max<uint64_t>(1, (uint64_t)std::floor(share * one));
         if (total > 0xffffffffull)
             throw std::invalid_argument("the importance image has too many pixels for a pixel CDF");
         cdf[j] = (uint32_t)total;
@@ -87,7 +90,7 @@ namespace {
 
 // The device memory of one run: chain state (counted in MltResult::state_bytes) and the films.
 struct ChainBuffers {
-    cl::Buffer importance, pixel_cdf, targets, start, u_cur, u_prop, states, stats, film_a, film_b, film_s,
+    cl::Buffer importance, pixel_cdf, targets, pool_pixels, start, u_cur, u_prop, states, stats, film_a, film_b, film_s,
         visits, moments;
 };
 
@@ -127,7 +130,9 @@ struct ChainRun {
   private:
     size_t take_share(size_t n);
     void fill_params();
-    std::vector<uint32_t> choose_starts(const std::vector<float>& pool);
+    std::vector<uint32_t> choose_starts(const std::vector<float>& pool,
+                                        const std::vector<uint32_t>& pool_pixels);
+    void pool_pixel_map(const std::vector<float>& pool, const std::vector<uint32_t>& pool_pixels);
     void run_start(cl_uint init, size_t n); // mlt_start: the pool (init 0) or the starts (1)
     void estimate_b(const std::vector<uint32_t>& counts, MltResult& r);
     void resolve_films(const std::vector<uint32_t>& counts, MltResult& r);
@@ -177,7 +182,8 @@ void ChainRun::plan() {
     if (!o.importance.empty() && o.importance.size() != pixels)
         throw std::invalid_argument("importance image has the wrong size");
     pair = o.target == MLT_TARGET_PAIR;
-    if (pair && o.large_step_importance) pixel_cdf = importance_pixel_cdf(o.importance);
+    if (pair && o.large_step_pixels == LargeStepPixels::Importance)
+        pixel_cdf = importance_pixel_cdf(o.importance, kLargeStepUniformShare);
     fill_params();
 }
 
@@ -225,7 +231,7 @@ void ChainRun::allocate() {
          {"the per-sample moments", moments_len * sizeof(cl_long)},
          {"the primary samples", 2 * u_len * sizeof(float)},
          {"the chain states", (size_t)chains * sizeof(ChainState)},
-         {"the bootstrap pool", (size_t)K * boot * sizeof(float) * (p.large_by_importance + 1)},
+         {"the bootstrap pool", (size_t)K * boot * (sizeof(float) + sizeof(uint32_t))},
          {"the importance, its pixel CDF and visits",
           pixels * (sizeof(float) + 2 * sizeof(uint32_t))}},
         "a smaller --resolution, fewer --batches (each has its films)");
@@ -234,13 +240,12 @@ void ChainRun::allocate() {
     std::vector<float> imp = o.importance.empty() ? std::vector<float>(pixels, 1.0f) : o.importance;
     device.queue().enqueueWriteBuffer(buf.importance, CL_TRUE, 0, pixels * sizeof(float),
                                       imp.data());
-    buf.pixel_cdf = device_buffer<uint32_t>(device, pixel_cdf.size(), bytes);
+    buf.pixel_cdf = device_buffer<uint32_t>(device, pixels, bytes);
     if (!pixel_cdf.empty())
         device.queue().enqueueWriteBuffer(buf.pixel_cdf, CL_TRUE, 0,
                                           pixel_cdf.size() * sizeof(uint32_t), pixel_cdf.data());
-    // With importance-drawn large steps the pool's second half holds each sample's q_j.
-    buf.targets =
-        device_buffer<float>(device, (size_t)K * boot * (p.large_by_importance + 1), bytes);
+    buf.targets = device_buffer<float>(device, (size_t)K * boot, bytes);
+    buf.pool_pixels = device_buffer<uint32_t>(device, (size_t)K * boot, bytes);
     buf.start = device_buffer<uint32_t>(device, chains, state_bytes);
     buf.u_cur = device_buffer<float>(device, u_len, state_bytes);
     buf.u_prop = device_buffer<float>(device, u_len, state_bytes);
@@ -264,7 +269,8 @@ void ChainRun::allocate() {
 
 // Per batch k: b_k = |R| mean(I) over its pool, and each chain's start drawn from the pool in
 // proportion to I (ALGORITHM.md §3). |R|: forget it and the image is half-scale.
-std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool) {
+std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool,
+                                              const std::vector<uint32_t>& pool_pixels) {
     const double R = scene.info.num_scenes;
     std::vector<uint32_t> start_index(chains);
     pool_sum.assign(K, 0);
@@ -300,17 +306,54 @@ std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool) {
     var_iid = std::max(0.0, all2 / n_all - pool_mean * pool_mean);
     var_stratified = pairs / n_all;
     var_large = var_iid;
-    if (p.large_by_importance) {
+    if (!pixel_cdf.empty()) {
         // Var(I / q) under the large steps' density q = E_uniform[I^2 / q] - mean(I)^2, from
-        // the uniform pool and each sample's q_j (mlt_start's second half of the pool).
-        const size_t n = (size_t)K * boot;
+        // the uniform pool and each sample's q_j.
+        const double total = pixel_cdf.back();
         double s = 0;
-        for (size_t i = 0; i < n; ++i)
-            s += (double)pool[i] * pool[i] / pool[n + i];
+        for (size_t i = 0; i < pool.size(); ++i) {
+            const uint32_t j = pool_pixels[i];
+            const double width = (double)pixel_cdf[j] - (j ? (double)pixel_cdf[j - 1] : 0.0);
+            s += (double)pool[i] * pool[i] / (width * pixels / total);
+        }
         var_large = std::max(0.0, s / n_all - pool_mean * pool_mean);
     }
     p.lambda_b = o.large_step_mis ? (float)(o.p_large * all / ((double)K * boot)) : 0.0f;
     return start_index;
+}
+
+// The difference chain's large steps by a map of I built from the pool itself: per block of B x B
+// pixels, with about 64 pool samples a block, the pool's mean I there (mixed with
+// kLargeStepUniformShare of uniform, so that every pixel is drawn often enough). Y|C^f - C^h| is zero over most of an image
+// whose edit is small, where uniform large steps are rejected (accepted 0.9 % of the time on
+// veach-mis): drawn by the map they land where the difference is. Shared by all batches and
+// fixed before they run: given the map, each batch's chain is a valid MCMC and its estimate
+// unbiased (§3.1 with the large-step density lambda q), and the batches stay independent.
+void ChainRun::pool_pixel_map(const std::vector<float>& pool,
+                              const std::vector<uint32_t>& pool_pixels) {
+    const uint32_t W = scene.info.width, H = scene.info.height;
+    const uint32_t B = (uint32_t)std::clamp(
+        std::ceil(std::sqrt(64.0 * pixels / std::max<size_t>(1, pool.size()))), 1.0,
+        (double)std::max(W, H));
+    const uint32_t bw = (W + B - 1) / B, bh = (H + B - 1) / B;
+    std::vector<double> sum((size_t)bw * bh, 0.0), count((size_t)bw * bh, 0.0);
+    for (size_t i = 0; i < pool.size(); ++i) {
+        const uint32_t j = pool_pixels[i];
+        const size_t b = (size_t)(j / W / B) * bw + (j % W) / B;
+        sum[b] += pool[i];
+        count[b] += 1;
+    }
+    std::vector<float> w(pixels);
+    for (uint32_t j = 0; j < pixels; ++j) {
+        const size_t b = (size_t)(j / W / B) * bw + (j % W) / B;
+        w[j] = (float)(count[b] > 0 ? sum[b] / count[b] : 0.0);
+    }
+    pixel_cdf = importance_pixel_cdf(w, kLargeStepUniformShare);
+    if (pixel_cdf.empty()) return;
+    device.queue().enqueueWriteBuffer(buf.pixel_cdf, CL_TRUE, 0,
+                                      pixel_cdf.size() * sizeof(uint32_t), pixel_cdf.data());
+    p.large_by_importance = 1;
+    res.large_by_importance = true;
 }
 
 // This rank's share of n work-items as the launch range of p (host/util/world.h); the whole of
@@ -332,9 +375,9 @@ void ChainRun::run_start(cl_uint init, size_t n) {
         .value(p)
         .value<cl_uint>(init)
         .buffer<float>(buf.importance)
-        .buffer<uint32_t>(buf.pixel_cdf)
         .buffer<uint32_t>(buf.start)
         .buffer<float>(buf.targets)
+        .buffer<uint32_t>(buf.pool_pixels)
         .buffer<float>(buf.u_cur)
         .buffer<ChainState>(buf.states)
         .done();
@@ -345,15 +388,18 @@ void ChainRun::run_start(cl_uint init, size_t n) {
 void ChainRun::bootstrap() {
     auto t0 = Clock::now();
     run_start(0, (size_t)K * boot);
-    std::vector<float> pool((size_t)K * boot * (p.large_by_importance + 1));
+    std::vector<float> pool((size_t)K * boot);
+    std::vector<uint32_t> pool_pixels(pool.size());
     device.queue().enqueueReadBuffer(buf.targets, CL_TRUE, 0, pool.size() * sizeof(float),
                                      pool.data());
-    // Every rank gets the whole pool, so all choose the same start states. Each half (I, and q
-    // with importance-drawn large steps) is filled at this rank's share of the pool's indices.
-    const size_t n_pool = (size_t)K * boot;
-    for (size_t half = 0; half < pool.size() / n_pool; ++half)
-        world::gather_shares(pool.data() + half * n_pool, n_pool, sizeof(float));
-    std::vector<uint32_t> start_index = choose_starts(pool);
+    device.queue().enqueueReadBuffer(buf.pool_pixels, CL_TRUE, 0,
+                                     pool.size() * sizeof(uint32_t), pool_pixels.data());
+    // Every rank gets the whole pool, so all choose the same start states.
+    world::gather_shares(pool.data(), pool.size(), sizeof(float));
+    world::gather_shares(pool_pixels.data(), pool.size(), sizeof(uint32_t));
+    if (o.target == MLT_TARGET_DIFFERENCE && o.large_step_pixels != LargeStepPixels::Uniform)
+        pool_pixel_map(pool, pool_pixels);
+    std::vector<uint32_t> start_index = choose_starts(pool, pool_pixels);
     device.queue().enqueueWriteBuffer(buf.start, CL_TRUE, 0, chains * sizeof(uint32_t),
                                       start_index.data());
     run_start(1, chains);

@@ -23,6 +23,18 @@
 
 namespace mltedit {
 
+// Large steps draw their pixel in proportion to an importance (an independence proposal,
+// MltParams.large_by_importance) or uniformly:
+// - Uniform (default): every chain uniformly (ALGORITHM.md §3.1 as written).
+// - Pool: the difference chain (MLT_TARGET_DIFFERENCE) by a block map of I from its bootstrap
+//   pool; the pair chain uniformly. Lower error on veach-mis and coffee, but with it the
+//   pipeline's fixed-seed t-test of step 2's re-render failed one block (t = -4.96 against
+//   4.86); step 2's batch means are heavy-tailed whatever the large steps (README "Chains").
+// - Importance: the difference chain so, and the pair chain by `importance` where it is not
+//   constant. On the glass box's caustic it made step 2's batch t-statistics heavier-tailed
+//   still (3 of 10 seeds past the tests' bound, against 0 of 10 uniform).
+enum class LargeStepPixels { Uniform, Pool, Importance };
+
 struct MltOptions {
     uint32_t target = MLT_TARGET_LUMINANCE;
     double spp = 16;        // mutations per pixel, all batches together
@@ -39,10 +51,8 @@ struct MltOptions {
     // independent. Both off: plain Kelemen with b_k from the pool alone (§3).
     bool large_step_mis = true;
     bool b_from_large_steps = true;
-    // MLT_TARGET_PAIR with an importance that is not constant: large steps draw their pixel in
-    // proportion to it (an independence proposal, MltParams.large_by_importance) instead of
-    // uniformly. Off: uniform large steps, as rjn16-mlt's constant importance always has.
-    bool large_step_importance = true;
+    // Where large steps draw their pixel (LargeStepPixels; single-scene PSSMLT's are uniform).
+    LargeStepPixels large_step_pixels = LargeStepPixels::Uniform;
     uint32_t burnin = 0; // mutations per chain run before the first splat
     // Russian roulette in the chains (path_sampler.h): the states then carry max_depth more
     // dimensions, one per bounce. Off by default (--rr auto): at the chains' depths it costs
@@ -108,11 +118,18 @@ int default_bootstrap_count(uint32_t pixels);
 int quick_bootstrap_count(uint32_t pixels);
 
 // The integer widths of the large steps' pixel choice (MltParams.large_by_importance), cumulated:
-// entry j = sum of widths 0..j, each width max(1, floor(2^31 importance_j / sum)), so that every
-// pixel can be drawn and the total stays below 2^32 for any image mltedit accepts. Empty when the
-// importance is empty, constant, or has a negative, non-finite or zero sum: then the large steps
-// stay uniform.
-std::vector<uint32_t> importance_pixel_cdf(const std::vector<float>& importance);
+// entry j = sum of widths 0..j, each width max(1, floor(2^31 share_j)), share_j =
+// (1 - uniform_share) importance_j / sum + uniform_share / pixels, so that every pixel can be
+// drawn and the total stays below 2^32 for any image mltedit accepts. Empty when the importance
+// is empty, constant, or has a negative, non-finite or zero sum: then the large steps stay
+// uniform.
+std::vector<uint32_t> importance_pixel_cdf(const std::vector<float>& importance,
+                                           double uniform_share = 0);
+
+// The uniform share of the large steps' pixel choice in the chains (a defensive mixture): where
+// the importance is low but the estimate is not, a fifth of the large steps still land as
+// uniform ones would, so no part of the image is left to rare visits.
+constexpr double kLargeStepUniformShare = 0.2;
 
 // One run of the chains: check the options and size the run, allocate the device buffers,
 // bootstrap (b_k and the start states), run the chains, resolve the films into MltResult.
