@@ -10,7 +10,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <tuple>
 #include <filesystem>
 #include <fstream>
@@ -36,7 +40,8 @@ SourceImage source_of(const SceneDesc& s, int spp, uint32_t seed) {
 }
 
 RerenderOutput run(const SceneDesc& s, const SceneDesc& t, const SourceImage& src,
-                   RerenderMethod method, uint32_t seed) {
+                   RerenderMethod method, uint32_t seed,
+                   LargeStepPixels large_steps = LargeStepPixels::Uniform) {
     HostScene host = prepare_scene(s, &t, small());
     DeviceScene dscene = upload_scene(test::test_device(), host);
     RerenderOptions o;
@@ -46,6 +51,7 @@ RerenderOutput run(const SceneDesc& s, const SceneDesc& t, const SourceImage& sr
     o.quiet = true;
     o.mlt.batches = 16;
     o.mlt.chains = 1024;
+    o.mlt.large_step_pixels = large_steps;
     return rerender(test::test_device(), test::test_program(), dscene, src, o);
 }
 
@@ -101,6 +107,52 @@ TEST_CASE("CV, reuse and re-render each converge to PT(T)", "[rerender]") {
         for (float w : r.weights)
             CHECK(std::isfinite(w));
     }
+}
+
+TEST_CASE("the tails of the block t-tests of ours' estimates over fresh seeds",
+          "[.tails][rerender]") {
+    // Hidden (a measurement, not a check; README "Chains"): the test above with its seeds
+    // replaced by MLTEDIT_TAILS_SEEDS fresh ones (default 8, from 100) on MLTEDIT_TAILS_EDIT
+    // (default leftwall-blue.pbrt), with --large-step-pixels MLTEDIT_TAILS_PIXELS (uniform,
+    // pool or importance; default uniform) and a 4096-spp reference. One line per seed: each
+    // estimate's failing blocks and worst |t| at the test's own bound. Run it as
+    //   MLTEDIT_TAILS_EDIT=shortbox-glass.pbrt build/test_rerender "[tails]"
+    auto env = [](const char* name, const char* fallback) {
+        const char* v = std::getenv(name);
+        return std::string(v && *v ? v : fallback);
+    };
+    const std::string edit = env("MLTEDIT_TAILS_EDIT", "leftwall-blue.pbrt");
+    const int seeds = std::stoi(env("MLTEDIT_TAILS_SEEDS", "8"));
+    const std::string pixels = env("MLTEDIT_TAILS_PIXELS", "uniform");
+    const LargeStepPixels mode = pixels == "pool"         ? LargeStepPixels::Pool
+                                 : pixels == "importance" ? LargeStepPixels::Importance
+                                                          : LargeStepPixels::Uniform;
+    SceneDesc s = test::cornell_box();
+    SourceImage src = source_of(s, 1024, 3);
+    SceneDesc t = apply_edit(s, kEdits + edit);
+    RenderedImage ref = test::render_desc(t, 4096, 11, small());
+    std::vector<float> var_with_h(ref.variance.size());
+    for (size_t i = 0; i < var_with_h.size(); ++i)
+        var_with_h[i] = ref.variance[i] + src.variance[i];
+    int failing_runs = 0;
+    for (int seed = 100; seed < 100 + seeds; ++seed) {
+        RerenderOutput r = run(s, t, src, RerenderMethod::Ours, (uint32_t)seed, mode);
+        std::string line = fmt::format("{} {} seed {}:", edit, pixels, seed);
+        bool failed = false;
+        for (auto [name, batches, var] :
+             {std::tuple{"cv", &r.cv_batches, &var_with_h},
+              std::tuple{"reuse", &r.reuse_batches, &var_with_h},
+              std::tuple{"rerender", &r.rerender_batches, &ref.variance}}) {
+            test::BlockTestResult b = test::block_t_test(*batches, ref.mean, *var, 32, 32, 8, 0.01);
+            line += fmt::format("  {} {} failing, worst |t| {:.2f}", name, b.failures, b.worst_t);
+            failed = failed || b.failures > 0;
+        }
+        failing_runs += failed;
+        std::printf("%s\n", line.c_str());
+    }
+    std::printf("%s %s: %d of %d seeds with a failing block\n", edit.c_str(), pixels.c_str(),
+                failing_runs, seeds);
+    CHECK(seeds > 0);
 }
 
 TEST_CASE("the baselines' reuse and re-render converge to PT(T)", "[rerender]") {
