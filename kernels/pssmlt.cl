@@ -166,9 +166,9 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
             if (p.large_by_importance) {
                 // The pixel from the importance (the mutation's spare draw), the raster
                 // position uniform within it from u0 and u1.
-                const uint j =
-                    mlt_sample_pixel(pixel_cdf, p.pixels, (uint)(rng_bits(&rng, rng.counter) >> 32));
+                const uint bits = (uint)(rng_bits(&rng, rng.counter) >> 32);
                 ++rng.counter;
+                const uint j = mlt_sample_pixel(pixel_cdf, p.pixels, bits);
                 const float below_one = 0.99999994f;
                 up[0] = fmin(((float)(j % info.width) + up[0]) / (float)info.width, below_one);
                 up[1] = fmin(((float)(j / info.width) + up[1]) / (float)info.height, below_one);

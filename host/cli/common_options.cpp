@@ -91,7 +91,7 @@ void add_mlt_options(CLI::App& sub, MltOptions& o) {
         ->check(CLI::Range(2, 1024));
     sub.add_option("--bootstrap", o.bootstrap,
                    "Bootstrap samples, all batches, at least: each batch's share is rounded up to whole "
-                   "strata grids, up to twice as many (default: 100000 or 4 per pixel, the "
+                   "strata grids, up to twice as many (default: 200000 or 8 per pixel, the "
                    "larger; EXR mltedit:bootstrap has the pool used)")
         ->check(whole_number(1, std::numeric_limits<int>::max()));
     sub.add_option("--burnin", o.burnin,

@@ -7,6 +7,7 @@
 #include "host/util/progress.h"
 #include "host/util/world.h"
 #include "kernels/shared/core/rng.h"
+#include "kernels/shared/integrator/mlt_chain.h"
 
 #include <fmt/format.h>
 
@@ -45,7 +46,7 @@ int default_chain_count(double total_mutations, int batches) {
 }
 
 int default_bootstrap_count(uint32_t pixels) {
-    return (int)std::min<uint64_t>(1u << 30, std::max<uint64_t>(100000, 4ull * pixels));
+    return (int)std::min<uint64_t>(1u << 30, std::max<uint64_t>(200000, 8ull * pixels));
 }
 
 int quick_bootstrap_count(uint32_t pixels) {
@@ -90,8 +91,8 @@ namespace {
 
 // The device memory of one run: chain state (counted in MltResult::state_bytes) and the films.
 struct ChainBuffers {
-    cl::Buffer importance, pixel_cdf, targets, pool_pixels, start, u_cur, u_prop, states, stats, film_a, film_b, film_s,
-        visits, moments;
+    cl::Buffer importance, pixel_cdf, targets, pool_pixels, start, u_cur, u_prop, states, stats,
+        film_a, film_b, film_s, visits, moments;
 };
 
 // One run of the K batches of chains (ALGORITHM.md §3), in the order run_mlt calls its steps.
@@ -223,8 +224,8 @@ void ChainRun::allocate() {
     const size_t film_bytes = film_len * sizeof(cl_long);
     check_device_memory(
         device,
-        fmt::format("{} Markov chains in {} batches on a {}x{} image", chains, K,
-                    scene.info.width, scene.info.height),
+        fmt::format("{} Markov chains in {} batches on a {}x{} image", chains, K, scene.info.width,
+                    scene.info.height),
         {{"the batch films", film_bytes},
          {"the second film of the pair", pair ? film_bytes : 0},
          {"the large-step sensitivity film", film_s_len * sizeof(cl_long)},
@@ -309,13 +310,10 @@ std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool,
     if (!pixel_cdf.empty()) {
         // Var(I / q) under the large steps' density q = E_uniform[I^2 / q] - mean(I)^2, from
         // the uniform pool and each sample's q_j.
-        const double total = pixel_cdf.back();
         double s = 0;
-        for (size_t i = 0; i < pool.size(); ++i) {
-            const uint32_t j = pool_pixels[i];
-            const double width = (double)pixel_cdf[j] - (j ? (double)pixel_cdf[j - 1] : 0.0);
-            s += (double)pool[i] * pool[i] / (width * pixels / total);
-        }
+        for (size_t i = 0; i < pool.size(); ++i)
+            s += (double)pool[i] * pool[i] /
+                 mlt_pixel_density(pixel_cdf.data(), pixels, pool_pixels[i]);
         var_large = std::max(0.0, s / n_all - pool_mean * pool_mean);
     }
     p.lambda_b = o.large_step_mis ? (float)(o.p_large * all / ((double)K * boot)) : 0.0f;
@@ -324,28 +322,28 @@ std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool,
 
 // The difference chain's large steps by a map of I built from the pool itself: per block of B x B
 // pixels, with about 64 pool samples a block, the pool's mean I there (mixed with
-// kLargeStepUniformShare of uniform, so that every pixel is drawn often enough). Y|C^f - C^h| is zero over most of an image
-// whose edit is small, where uniform large steps are rejected (accepted 0.9 % of the time on
-// veach-mis): drawn by the map they land where the difference is. Shared by all batches and
-// fixed before they run: given the map, each batch's chain is a valid MCMC and its estimate
-// unbiased (§3.1 with the large-step density lambda q), and the batches stay independent.
+// kLargeStepUniformShare of uniform, so that every pixel is drawn often enough). Y|C^f - C^h| is
+// zero over most of an image whose edit is small, where uniform large steps are rejected
+// (accepted 0.9 % of the time on veach-mis): drawn by the map they land where the difference is.
+// Shared by all batches and fixed before they run: given the map, each batch's chain is a valid
+// MCMC and its estimate unbiased (§3.1 with the large-step density lambda q), and the batches stay
+// independent.
 void ChainRun::pool_pixel_map(const std::vector<float>& pool,
                               const std::vector<uint32_t>& pool_pixels) {
     const uint32_t W = scene.info.width, H = scene.info.height;
-    const uint32_t B = (uint32_t)std::clamp(
-        std::ceil(std::sqrt(64.0 * pixels / std::max<size_t>(1, pool.size()))), 1.0,
-        (double)std::max(W, H));
+    const uint32_t B =
+        (uint32_t)std::clamp(std::ceil(std::sqrt(64.0 * pixels / std::max<size_t>(1, pool.size()))),
+                             1.0, (double)std::max(W, H));
     const uint32_t bw = (W + B - 1) / B, bh = (H + B - 1) / B;
+    auto block_of = [&](uint32_t j) { return (size_t)(j / W / B) * bw + (j % W) / B; };
     std::vector<double> sum((size_t)bw * bh, 0.0), count((size_t)bw * bh, 0.0);
     for (size_t i = 0; i < pool.size(); ++i) {
-        const uint32_t j = pool_pixels[i];
-        const size_t b = (size_t)(j / W / B) * bw + (j % W) / B;
-        sum[b] += pool[i];
-        count[b] += 1;
+        sum[block_of(pool_pixels[i])] += pool[i];
+        count[block_of(pool_pixels[i])] += 1;
     }
     std::vector<float> w(pixels);
     for (uint32_t j = 0; j < pixels; ++j) {
-        const size_t b = (size_t)(j / W / B) * bw + (j % W) / B;
+        const size_t b = block_of(j);
         w[j] = (float)(count[b] > 0 ? sum[b] / count[b] : 0.0);
     }
     pixel_cdf = importance_pixel_cdf(w, kLargeStepUniformShare);
@@ -392,8 +390,8 @@ void ChainRun::bootstrap() {
     std::vector<uint32_t> pool_pixels(pool.size());
     device.queue().enqueueReadBuffer(buf.targets, CL_TRUE, 0, pool.size() * sizeof(float),
                                      pool.data());
-    device.queue().enqueueReadBuffer(buf.pool_pixels, CL_TRUE, 0,
-                                     pool.size() * sizeof(uint32_t), pool_pixels.data());
+    device.queue().enqueueReadBuffer(buf.pool_pixels, CL_TRUE, 0, pool.size() * sizeof(uint32_t),
+                                     pool_pixels.data());
     // Every rank gets the whole pool, so all choose the same start states.
     world::gather_shares(pool.data(), pool.size(), sizeof(float));
     world::gather_shares(pool_pixels.data(), pool.size(), sizeof(uint32_t));

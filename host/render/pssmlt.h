@@ -108,7 +108,7 @@ struct MltResult {
 // mutations, rounded down to a multiple of the batch count.
 int default_chain_count(double total_mutations, int batches);
 
-// The default bootstrap pool, all batches together: 100000, or 4 samples per pixel where that is
+// The default bootstrap pool, all batches together: 200000, or 8 samples per pixel where that is
 // more, so that start states and b' keep pace with the image size.
 int default_bootstrap_count(uint32_t pixels);
 
