@@ -134,6 +134,7 @@ struct ChainRun {
     std::vector<uint32_t> choose_starts(const std::vector<float>& pool,
                                         const std::vector<uint32_t>& pool_pixels);
     void pool_pixel_map(const std::vector<float>& pool, const std::vector<uint32_t>& pool_pixels);
+    void use_pixel_cdf();
     void run_start(cl_uint init, size_t n); // mlt_start: the pool (init 0) or the starts (1)
     void estimate_b(const std::vector<uint32_t>& counts, MltResult& r);
     void resolve_films(const std::vector<uint32_t>& counts, MltResult& r);
@@ -211,7 +212,6 @@ void ChainRun::fill_params() {
     // Moments are bounded by splat_bound^2 per splat (mlt_splat_moments).
     double max_moment_scale = max_scale / p.splat_bound;
     p.per_sample = o.per_sample ? 1u : 0u;
-    p.large_by_importance = pixel_cdf.empty() ? 0u : 1u;
     p.moment_scale =
         (float)std::ldexp(1.0, std::min(40, (int)std::floor(std::log2(max_moment_scale))));
 }
@@ -242,9 +242,7 @@ void ChainRun::allocate() {
     device.queue().enqueueWriteBuffer(buf.importance, CL_TRUE, 0, pixels * sizeof(float),
                                       imp.data());
     buf.pixel_cdf = device_buffer<uint32_t>(device, pixels, bytes);
-    if (!pixel_cdf.empty())
-        device.queue().enqueueWriteBuffer(buf.pixel_cdf, CL_TRUE, 0,
-                                          pixel_cdf.size() * sizeof(uint32_t), pixel_cdf.data());
+    use_pixel_cdf();
     buf.targets = device_buffer<float>(device, (size_t)K * boot, bytes);
     buf.pool_pixels = device_buffer<uint32_t>(device, (size_t)K * boot, bytes);
     buf.start = device_buffer<uint32_t>(device, chains, state_bytes);
@@ -265,7 +263,16 @@ void ChainRun::allocate() {
     res.spp_per_batch = (double)cpb * mpc / pixels;
     res.mutations = (uint64_t)chains * mpc;
     res.state_bytes = state_bytes;
-    res.large_by_importance = p.large_by_importance != 0;
+}
+
+// The large steps draw their pixel by pixel_cdf from here on, when it is not empty: on the
+// device, in the kernels' parameters and in the result.
+void ChainRun::use_pixel_cdf() {
+    p.large_by_importance = pixel_cdf.empty() ? 0u : 1u;
+    res.large_by_importance = !pixel_cdf.empty();
+    if (!pixel_cdf.empty())
+        device.queue().enqueueWriteBuffer(buf.pixel_cdf, CL_TRUE, 0,
+                                          pixel_cdf.size() * sizeof(uint32_t), pixel_cdf.data());
 }
 
 // Per batch k: b_k = |R| mean(I) over its pool, and each chain's start drawn from the pool in
@@ -347,11 +354,7 @@ void ChainRun::pool_pixel_map(const std::vector<float>& pool,
         w[j] = (float)(count[b] > 0 ? sum[b] / count[b] : 0.0);
     }
     pixel_cdf = importance_pixel_cdf(w, kLargeStepUniformShare);
-    if (pixel_cdf.empty()) return;
-    device.queue().enqueueWriteBuffer(buf.pixel_cdf, CL_TRUE, 0,
-                                      pixel_cdf.size() * sizeof(uint32_t), pixel_cdf.data());
-    p.large_by_importance = 1;
-    res.large_by_importance = true;
+    use_pixel_cdf();
 }
 
 // This rank's share of n work-items as the launch range of p (host/util/world.h); the whole of
@@ -364,7 +367,8 @@ size_t ChainRun::take_share(size_t n) {
 }
 
 // mlt_start over this rank's share of n work-items: init 0, the pool's I values into
-// buf.targets; init 1, the chains' start states from buf.start.
+// buf.targets and their pixels into buf.pool_pixels; init 1, the chains' start states from
+// buf.start.
 void ChainRun::run_start(cl_uint init, size_t n) {
     const size_t mine = take_share(n);
     cl::Kernel k(program, "mlt_start");
@@ -387,16 +391,22 @@ void ChainRun::bootstrap() {
     auto t0 = Clock::now();
     run_start(0, (size_t)K * boot);
     std::vector<float> pool((size_t)K * boot);
-    std::vector<uint32_t> pool_pixels(pool.size());
     device.queue().enqueueReadBuffer(buf.targets, CL_TRUE, 0, pool.size() * sizeof(float),
                                      pool.data());
-    device.queue().enqueueReadBuffer(buf.pool_pixels, CL_TRUE, 0, pool.size() * sizeof(uint32_t),
-                                     pool_pixels.data());
     // Every rank gets the whole pool, so all choose the same start states.
     world::gather_shares(pool.data(), pool.size(), sizeof(float));
-    world::gather_shares(pool_pixels.data(), pool.size(), sizeof(uint32_t));
-    if (o.target == MLT_TARGET_DIFFERENCE && o.large_step_pixels != LargeStepPixels::Uniform)
-        pool_pixel_map(pool, pool_pixels);
+    // The samples' pixels only where the large steps are drawn by a map: to build it from the
+    // pool, or for Var(I / q).
+    const bool pool_map =
+        o.target == MLT_TARGET_DIFFERENCE && o.large_step_pixels != LargeStepPixels::Uniform;
+    std::vector<uint32_t> pool_pixels;
+    if (pool_map || !pixel_cdf.empty()) {
+        pool_pixels.resize(pool.size());
+        device.queue().enqueueReadBuffer(buf.pool_pixels, CL_TRUE, 0,
+                                         pool.size() * sizeof(uint32_t), pool_pixels.data());
+        world::gather_shares(pool_pixels.data(), pool.size(), sizeof(uint32_t));
+    }
+    if (pool_map) pool_pixel_map(pool, pool_pixels);
     std::vector<uint32_t> start_index = choose_starts(pool, pool_pixels);
     device.queue().enqueueWriteBuffer(buf.start, CL_TRUE, 0, chains * sizeof(uint32_t),
                                       start_index.data());
