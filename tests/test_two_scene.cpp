@@ -11,6 +11,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include <cstring>
 
 using namespace mltedit;
@@ -77,18 +79,23 @@ void reference_difference(const SceneDesc& s, const SceneDesc& t, std::vector<fl
     }
 }
 
-// The difference chain's film against independent PT(T) - PT(S): every block and the image mean
-// (t-tests at alpha 0.01), no non-finite or clamped splat. Returns the reference mean.
-std::vector<float> check_difference_matches_pt(const SceneDesc& source, const SceneDesc& target,
-                                               uint32_t seed, bool russian_roulette = false) {
-    std::vector<float> ref_mean, ref_var;
-    reference_difference(source, target, ref_mean, ref_var);
+// The difference tests' options: 64 mutations per pixel in 1024 chains, large steps by the pool's
+// map of I (--large-step-pixels pool): the difference tests check that option for every kind of
+// edit; uniform large steps are the pair tests' and the pipeline's default.
+MltOptions difference_options(uint32_t seed, bool russian_roulette = false) {
     MltOptions o = chain_options(MLT_TARGET_DIFFERENCE, seed);
     o.russian_roulette = russian_roulette;
-    // Large steps by the pool's map of I (--large-step-pixels pool): the difference tests
-    // check that option for every kind of edit; uniform large steps are the pair tests' and
-    // the pipeline's default.
     o.large_step_pixels = LargeStepPixels::Pool;
+    return o;
+}
+
+// The difference chain's film against independent PT(T) - PT(S): every block and the image mean
+// (t-tests at alpha 0.01), no non-finite or clamped splat. Returns the reference mean, and the run
+// through `run` when it is given.
+std::vector<float> check_difference_matches_pt(const SceneDesc& source, const SceneDesc& target,
+                                               const MltOptions& o, MltResult* run = nullptr) {
+    std::vector<float> ref_mean, ref_var;
+    reference_difference(source, target, ref_mean, ref_var);
     MltResult d = test::mlt_desc(source, &target, o, small());
     // Every edit here changes the image, so the large steps are drawn by the pool's map of I.
     CHECK(d.large_by_importance);
@@ -101,6 +108,7 @@ std::vector<float> check_difference_matches_pt(const SceneDesc& source, const Sc
     test::BlockTestResult mean = test::image_mean_t_test(d.film_a, ref_mean, ref_var, 0.01);
     INFO(mean.first_failure);
     CHECK(mean.failures == 0);
+    if (run) *run = std::move(d);
     return ref_mean;
 }
 
@@ -146,7 +154,36 @@ TEST_CASE("the two-scene difference equals PT(T) - PT(S)", "[two-scene]") {
     uint32_t seed = 20;
     for (const Case& c : cases) {
         INFO(c.name);
-        check_difference_matches_pt(c.source, c.target, seed++);
+        check_difference_matches_pt(c.source, c.target, difference_options(seed++));
+    }
+}
+
+TEST_CASE("the difference chain's default count is capped by its pool's effective sample size",
+          "[two-scene]") {
+    SECTION("the rule") {
+        CHECK(chains_per_batch_by_pool_ess(2048, 189.3) == 190);
+        CHECK(chains_per_batch_by_pool_ess(2048, 5000) == 2048); // ESS above the plan
+        CHECK(chains_per_batch_by_pool_ess(2048, 3) == kMinChainsPerBatch);
+        CHECK(chains_per_batch_by_pool_ess(16, 3) == 16);     // never above the plan
+        CHECK(chains_per_batch_by_pool_ess(2048, 0) == 2048); // an all-zero pool
+        CHECK(chains_per_batch_by_pool_ess(2048, std::nan("")) == 2048);
+    }
+    SECTION("the glass box: fewer, longer chains, and D still equals PT(T) - PT(S)") {
+        // 256 mutations per pixel at 32x32 plan 16384 chains (1024 a batch); the glass box's
+        // caustics make the pool's I heavy-tailed, so its ESS (about 300) sets the count.
+        SceneDesc s = test::cornell_box();
+        MltOptions o = difference_options(50);
+        o.spp = 256;
+        o.chains = 0;
+        MltResult r;
+        check_difference_matches_pt(s, with_material(s, "ShortBox", glass(1.5f)), o, &r);
+        INFO("pool ESS per batch " << r.pool_ess);
+        const uint32_t per_batch = chains_per_batch_by_pool_ess(1024, r.pool_ess);
+        CHECK(per_batch < 1024);
+        CHECK(r.chains == (int)per_batch * r.batches);
+        // The mutations are those planned, spread over fewer chains.
+        CHECK(r.mutations >= 256u * 32 * 32);
+        CHECK(r.mutations < 256u * 32 * 32 + (uint64_t)r.chains);
     }
 }
 
@@ -155,7 +192,8 @@ TEST_CASE("with Russian roulette, the two-scene difference still equals PT(T) - 
     // One roulette decision from the larger of the two throughputs keeps S and T on one path,
     // so D stays unbiased even where the edit changes the throughput (here: a gold box).
     SceneDesc s = test::cornell_box();
-    check_difference_matches_pt(s, with_material(s, "TallBox", conductor(0.2f)), 40, true);
+    check_difference_matches_pt(s, with_material(s, "TallBox", conductor(0.2f)),
+                                difference_options(40, true));
 }
 
 TEST_CASE("the two-scene chain's h and f shares reproduce PT(S) and PT(T)", "[two-scene]") {
@@ -305,7 +343,8 @@ TEST_CASE("the two-scene difference equals PT(T) - PT(S) for the layered, thin, 
     uint32_t seed = 60;
     for (const Case& c : cases) {
         INFO(c.name);
-        std::vector<float> ref_mean = check_difference_matches_pt(c.source, c.target, seed++);
+        std::vector<float> ref_mean =
+            check_difference_matches_pt(c.source, c.target, difference_options(seed++));
         // The edit changes the image (a test that the edit reaches the kernels at all).
         double sum = 0.0;
         for (float v : ref_mean)

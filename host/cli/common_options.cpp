@@ -83,8 +83,11 @@ int sample_ceiling(const CommonOptions& o, int scene_spp) {
 }
 
 void add_mlt_options(CLI::App& sub, MltOptions& o) {
-    sub.add_option("--chains", o.chains,
-                   "Markov chains, all batches together (default: 16384, fewer for tiny jobs)")
+    sub.add_option(
+           "--chains", o.chains,
+           "Markov chains, all batches together (default: 16384, fewer for tiny jobs; the "
+           "difference chain: at most its bootstrap pool's effective sample size per batch, "
+           "at least 64; EXR mltedit:chains has the count used)")
         ->check(whole_number(1, std::numeric_limits<int>::max()));
     sub.add_option("--batches", o.batches,
                    "Independent batches of chains, for the variance estimate (default 8)")

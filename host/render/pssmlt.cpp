@@ -45,6 +45,12 @@ int default_chain_count(double total_mutations, int batches) {
     return std::max(batches, chains / batches * batches);
 }
 
+uint32_t chains_per_batch_by_pool_ess(uint32_t planned, double pool_ess) {
+    if (!(pool_ess > 0)) return planned; // an all-zero pool: the starts are uniform anyway
+    const double cap = std::max((double)kMinChainsPerBatch, std::ceil(pool_ess));
+    return (uint32_t)std::min((double)planned, cap);
+}
+
 int default_bootstrap_count(uint32_t pixels) {
     return (int)std::min<uint64_t>(1u << 30, std::max<uint64_t>(200000, 8ull * pixels));
 }
@@ -130,7 +136,9 @@ struct ChainRun {
 
   private:
     size_t take_share(size_t n);
+    void size_chains(uint32_t chains_per_batch);
     void fill_params();
+    void record_chain_sizes();
     std::vector<uint32_t> choose_starts(const std::vector<float>& pool,
                                         const std::vector<uint32_t>& pool_pixels);
     void pool_pixel_map(const std::vector<float>& pool, const std::vector<uint32_t>& pool_pixels);
@@ -153,23 +161,11 @@ void ChainRun::plan() {
     pixels = info.width * info.height;
     dims = MLT_NUM_DIMS_RR(info.max_depth, o.russian_roulette);
     K = o.batches;
-    double total = o.spp * pixels;
-    chains = o.chains > 0 ? o.chains : default_chain_count(total, K);
+    chains = o.chains > 0 ? o.chains : default_chain_count(o.spp * pixels, K);
     if (chains % K != 0)
         throw std::invalid_argument(
             fmt::format("--chains {} is not a multiple of --batches {}", chains, K));
-    cpb = (uint32_t)(chains / K);
-    // Draws of a chain's counter stream per mutation (mlt_step): one per coordinate
-    // (mlt_mutate_all, mlt_uniform_all), the step kind, the scene or flip, the acceptance, and one
-    // spare.
-    const double draws = dims + 4.0;
-    const double stream_limit = std::floor(4294967295.0 / draws);
-    // Under a time budget spp is a ceiling: one the streams cannot hold is lowered to theirs.
-    const double planned = std::ceil(total / chains);
-    mpc = (uint32_t)(o.control && o.control->timed() ? std::min(planned, stream_limit) : planned);
-    if ((double)mpc * draws >= 4294967296.0)
-        throw std::invalid_argument(fmt::format(
-            "{} mutations per chain exceed one chain's random stream: use more --chains", mpc));
+    size_chains((uint32_t)(chains / K));
     // The pool of each batch is stratified over a strata_w x strata_h grid of the image with at
     // least as many tiles as it has samples (at most one per pixel), then rounded up to whole
     // grids. The grid is rounded up, not down: a grid just short of the share would double the
@@ -187,6 +183,23 @@ void ChainRun::plan() {
     if (pair && o.large_step_pixels == LargeStepPixels::Importance)
         pixel_cdf = importance_pixel_cdf(o.importance, kLargeStepUniformShare);
     fill_params();
+}
+
+// cpb chains per batch and the mutations per chain that give spp per pixel.
+void ChainRun::size_chains(uint32_t chains_per_batch) {
+    cpb = chains_per_batch;
+    chains = (int)cpb * K;
+    // Draws of a chain's counter stream per mutation (mlt_step): one per coordinate
+    // (mlt_mutate_all, mlt_uniform_all), the step kind, the scene or flip, the acceptance, and one
+    // spare.
+    const double draws = dims + 4.0;
+    const double stream_limit = std::floor(4294967295.0 / draws);
+    // Under a time budget spp is a ceiling: one the streams cannot hold is lowered to theirs.
+    const double planned = std::ceil(o.spp * pixels / chains);
+    mpc = (uint32_t)(o.control && o.control->timed() ? std::min(planned, stream_limit) : planned);
+    if ((double)mpc * draws >= 4294967296.0)
+        throw std::invalid_argument(fmt::format(
+            "{} mutations per chain exceed one chain's random stream: use more --chains", mpc));
 }
 
 // The kernels' parameters, with the fixed-point scales the sizes allow.
@@ -258,11 +271,15 @@ void ChainRun::allocate() {
     res.width = (int)scene.info.width;
     res.height = (int)scene.info.height;
     res.batches = K;
-    res.chains = chains;
     res.bootstrap = (uint64_t)K * boot;
+    res.state_bytes = state_bytes;
+    record_chain_sizes();
+}
+
+void ChainRun::record_chain_sizes() {
+    res.chains = chains;
     res.spp_per_batch = (double)cpb * mpc / pixels;
     res.mutations = (uint64_t)chains * mpc;
-    res.state_bytes = state_bytes;
 }
 
 // The large steps draw their pixel by pixel_cdf from here on, when it is not empty: on the
@@ -280,26 +297,39 @@ void ChainRun::use_pixel_cdf() {
 std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool,
                                               const std::vector<uint32_t>& pool_pixels) {
     const double R = scene.info.num_scenes;
-    std::vector<uint32_t> start_index(chains);
     pool_sum.assign(K, 0);
-    double all = 0, all2 = 0, pairs = 0;
+    double all = 0, all2 = 0, pairs = 0, ess = 0;
     for (int k = 0; k < K; ++k) {
-        std::vector<double> cdf(boot);
         double sum = 0, sum2 = 0;
         for (uint32_t i = 0; i < boot; ++i) {
             double v = pool[(size_t)k * boot + i];
             sum += v;
             sum2 += v * v;
-            cdf[i] = sum;
         }
         pool_sum[k] = sum;
         all += sum;
         all2 += sum2;
+        ess += sum2 > 0 ? sum * sum / sum2 / K : 0.0;
         // Samples 2m and 2m + 1 lie in neighbouring tiles: E (I_a - I_b)^2 >= Var_a + Var_b.
         for (uint32_t i = 0; i + 1 < boot; i += 2) {
             double d = (double)pool[(size_t)k * boot + i] - pool[(size_t)k * boot + i + 1];
             pairs += d * d;
         }
+    }
+    res.pool_ess = ess;
+    // The difference chain's count from the pool's ESS (chains_per_batch_by_pool_ess), before
+    // any chain runs: the buffers were sized for the plan, which is at least as many.
+    if (o.chains <= 0 && o.target == MLT_TARGET_DIFFERENCE) {
+        size_chains(chains_per_batch_by_pool_ess(cpb, ess));
+        fill_params();
+        record_chain_sizes();
+    }
+    std::vector<uint32_t> start_index(chains);
+    std::vector<double> cdf(boot);
+    for (int k = 0; k < K; ++k) {
+        double sum = 0;
+        for (uint32_t i = 0; i < boot; ++i)
+            cdf[i] = sum += pool[(size_t)k * boot + i];
         for (uint32_t c = 0; c < cpb; ++c) {
             double u = hash_uniform(rng_key(MLT_RNG_START, o.seed, (uint)k, c), 0u) * sum;
             size_t i = std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin();
@@ -605,6 +635,8 @@ void record_chain_metadata(const MltResult& r, bool two_scenes, const std::strin
             fmt::format("{:.4f}", r.stats.acceptance(MLT_STAT_FLIP_PROPOSED));
     metadata[key + "clamped_splats"] = std::to_string(r.stats.counts[MLT_STAT_CLAMPED]);
     metadata[key + "bootstrap"] = std::to_string(r.bootstrap);
+    metadata[key + "pool_ess"] = fmt::format("{:.4g}", r.pool_ess);
+    metadata[key + "chains"] = std::to_string(r.chains);
     metadata[key + "large_step_pixels"] = r.large_by_importance ? "importance" : "uniform";
     std::string bs;
     for (double b : r.b)

@@ -98,6 +98,7 @@ struct MltResult {
     uint64_t mutations = 0; // all batches
     int chains = 0;
     uint64_t bootstrap = 0; // the pool, all batches: --bootstrap rounded up to whole strata grids
+    double pool_ess = 0;    // the pool's effective sample size per batch (mean over batches)
     bool large_by_importance = false; // large steps drew their pixel by the importance
     MltStats stats;
     double seconds_bootstrap = 0, seconds_chains = 0;
@@ -107,6 +108,18 @@ struct MltResult {
 // The default number of chains: 16384, but at least one per batch and at most one per 16
 // mutations, rounded down to a multiple of the batch count.
 int default_chain_count(double total_mutations, int batches);
+
+// The difference chain's chains per batch when --chains is not given: the planned count, but no
+// more than the batch's pool has effective samples, ESS = (sum I)^2 / sum I^2, and at least
+// kMinChainsPerBatch (or the planned count, if lower). The starts are drawn from the pool in
+// proportion to I, so chains beyond its ESS start on copies of the same few samples: on the glass
+// box (ESS 190 a batch against 2048 chains) a hundred chains began on each bright caustic path and
+// spread no farther in their 32 mutations, and D's RMSE fell by 45 % with 8x fewer, longer chains
+// (README "Chains"). Where ESS exceeds the plan (the other bench cases' difference targets) the
+// count is unchanged. Not for the luminance and pair targets: their ESS is low where the light
+// itself is seen, whose paths need no exploring, and fewer chains measured worse there.
+uint32_t chains_per_batch_by_pool_ess(uint32_t planned, double pool_ess);
+constexpr uint32_t kMinChainsPerBatch = 64;
 
 // The default bootstrap pool, all batches together: 200000, or 8 samples per pixel where that is
 // more, so that start states and b' keep pace with the image size.
