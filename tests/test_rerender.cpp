@@ -145,6 +145,7 @@ TEST_CASE("the tails of the block t-tests of ours' estimates over fresh seeds",
               std::tuple{"rerender", &r.rerender_batches, &ref.variance}}) {
             test::BlockTestResult b = test::block_t_test(*batches, ref.mean, *var, 32, 32, 8, 0.01);
             line += fmt::format("  {} {} failing, worst |t| {:.2f}", name, b.failures, b.worst_t);
+            if (b.failures > 0) line += fmt::format(" ({})", b.first_failure);
             failed = failed || b.failures > 0;
         }
         failing_runs += failed;
