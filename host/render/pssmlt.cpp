@@ -4,6 +4,7 @@
 #include "host/cl/kernel_program.h"
 #include "host/render/estimators.h"
 #include "host/render/path_tracer.h"
+#include "host/render/start_states.h"
 #include "host/util/progress.h"
 #include "host/util/world.h"
 #include "kernels/shared/core/rng.h"
@@ -324,17 +325,14 @@ std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool,
         fill_params();
         record_chain_sizes();
     }
+    // Systematic draws along the tiles' Morton order (start_states.h), one offset per batch: the
+    // batches stay independent, each chain's start is distributed as one draw in proportion to I.
     std::vector<uint32_t> start_index(chains);
-    std::vector<double> cdf(boot);
+    const std::vector<uint32_t> order = pool_tile_order(boot, p.strata_w, p.strata_h);
     for (int k = 0; k < K; ++k) {
-        double sum = 0;
-        for (uint32_t i = 0; i < boot; ++i)
-            cdf[i] = sum += pool[(size_t)k * boot + i];
-        for (uint32_t c = 0; c < cpb; ++c) {
-            double u = hash_uniform(rng_key(MLT_RNG_START, o.seed, (uint)k, c), 0u) * sum;
-            size_t i = std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin();
-            start_index[(size_t)k * cpb + c] = (uint32_t)std::min<size_t>(i, boot - 1);
-        }
+        const double u = hash_uniform(rng_key(MLT_RNG_START, o.seed, (uint)k, 0u), 0u);
+        std::vector<uint32_t> drawn = systematic_resample(&pool[(size_t)k * boot], order, cpb, u);
+        std::copy(drawn.begin(), drawn.end(), start_index.begin() + (size_t)k * cpb);
     }
     // b' of the splat weights, fixed before the chains run: the pooled bootstrap of all batches
     // (ALGORITHM.md §3.1, rule 1). lambda b' = (p_large / |R|) b' = p_large mean(I).

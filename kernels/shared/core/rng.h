@@ -28,7 +28,7 @@ MLT_FN ulong rng_key3(uint a, uint b, uint c) {
 #define MLT_RNG_PATH_TRACE 1u // (seed, pixel, sample)
 #define MLT_RNG_BOOTSTRAP 2u  // (seed, batch, bootstrap index)
 #define MLT_RNG_CHAIN 3u      // (seed, batch, chain index within the batch)
-#define MLT_RNG_START 4u      // (seed, batch, chain index): choice of the start state
+#define MLT_RNG_START 4u      // (seed, batch, 0): the offset of the batch's systematic start draws
 
 MLT_FN ulong rng_key(uint domain, uint seed, uint a, uint b) {
     return mix64(rng_key3(seed, a, b) ^ ((ulong)domain * 0xa0761d6478bd642fUL));
