@@ -148,7 +148,8 @@ void add_mlt_options(CLI::App& sub, MltOptions& o) {
            "Samples that estimate the normalisation b: all (bootstrap and every large step; "
            "default) or bootstrap")
         ->check(CLI::IsMember({"all", "bootstrap"}));
-    sub.add_option("--plarge", o.p_large, "Probability of a large step (default 0.3)")
+    sub.add_option("--plarge", o.p_large,
+                   "Probability of a large step (default 0.3; the difference chain's 0.15)")
         ->check(CLI::Range(0.0, 1.0));
     sub.add_option("--pflip", o.p_flip,
                    "Two-scene chains: probability that a small step flips the scene (default 0.1)")

@@ -46,6 +46,10 @@ int default_chain_count(double total_mutations, int batches) {
     return std::max(batches, chains / batches * batches);
 }
 
+float default_large_step_probability(uint32_t target) {
+    return target == MLT_TARGET_DIFFERENCE ? 0.15f : 0.3f;
+}
+
 uint32_t chains_per_batch_by_pool_ess(uint32_t planned, double pool_ess) {
     if (!(pool_ess > 0)) return planned; // an all-zero pool: the starts are uniform anyway
     const double cap = std::max((double)kMinChainsPerBatch, std::ceil(pool_ess));
@@ -112,6 +116,7 @@ struct ChainRun {
     const DeviceScene& scene;
     const MltOptions& o;
     uint32_t pixels = 0, dims = 0, cpb = 0, mpc = 0, boot = 0; // cpb, mpc: per batch, per chain
+    float p_large = 0;                                         // o.p_large, or the target's default
     int K = 0, chains = 0;
     bool pair = false;
     MltParams p{};
@@ -154,7 +159,8 @@ struct ChainRun {
 void ChainRun::plan() {
     if (o.batches < 1) throw std::invalid_argument("--batches must be at least 1");
     if (!(o.spp > 0)) throw std::invalid_argument("--spp must be positive");
-    if (!(o.p_large >= 0 && o.p_large <= 1 && o.p_flip >= 0 && o.p_flip <= 1))
+    p_large = o.p_large < 0 ? default_large_step_probability(o.target) : o.p_large;
+    if (!(p_large >= 0 && p_large <= 1 && o.p_flip >= 0 && o.p_flip <= 1))
         throw std::invalid_argument("--plarge and --pflip must lie in [0, 1]");
     if (!(o.s1 > 0 && o.s1 <= o.s2 && o.s2 < 1))
         throw std::invalid_argument("--step-range S1:S2 needs 0 < S1 <= S2 < 1");
@@ -212,7 +218,7 @@ void ChainRun::fill_params() {
     p.chains_per_batch = cpb;
     p.bootstrap_per_batch = boot;
     p.pixels = pixels;
-    p.p_large = o.p_large;
+    p.p_large = p_large;
     p.p_flip = o.p_flip;
     p.s1 = o.s1;
     p.s2 = o.s2;
@@ -232,7 +238,7 @@ void ChainRun::fill_params() {
 
 void ChainRun::allocate() {
     const size_t film_len = (size_t)K * pixels * 3;
-    const size_t film_s_len = o.large_step_mis && o.p_large > 0 ? film_len * (pair ? 2 : 1) : 1;
+    const size_t film_s_len = o.large_step_mis && p_large > 0 ? film_len * (pair ? 2 : 1) : 1;
     const size_t moments_len = o.per_sample ? (size_t)K * pixels * MLT_MOMENTS_PER_PIXEL : 1;
     const size_t u_len = (size_t)chains * dims;
     const size_t film_bytes = film_len * sizeof(cl_long);
@@ -273,6 +279,7 @@ void ChainRun::allocate() {
     res.height = (int)scene.info.height;
     res.batches = K;
     res.bootstrap = (uint64_t)K * boot;
+    res.p_large = p_large;
     res.state_bytes = state_bytes;
     record_chain_sizes();
 }
@@ -351,7 +358,7 @@ std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool,
                  mlt_pixel_density(pixel_cdf.data(), pixels, pool_pixels[i]);
         var_large = std::max(0.0, s / n_all - pool_mean * pool_mean);
     }
-    p.lambda_b = o.large_step_mis ? (float)(o.p_large * all / ((double)K * boot)) : 0.0f;
+    p.lambda_b = o.large_step_mis ? (float)(p_large * all / ((double)K * boot)) : 0.0f;
     return start_index;
 }
 
@@ -634,6 +641,7 @@ void record_chain_metadata(const MltResult& r, bool two_scenes, const std::strin
     metadata[key + "clamped_splats"] = std::to_string(r.stats.counts[MLT_STAT_CLAMPED]);
     metadata[key + "bootstrap"] = std::to_string(r.bootstrap);
     metadata[key + "pool_ess"] = fmt::format("{:.4g}", r.pool_ess);
+    metadata[key + "p_large"] = fmt::format("{:.4g}", r.p_large);
     metadata[key + "chains"] = std::to_string(r.chains);
     metadata[key + "large_step_pixels"] = r.large_by_importance ? "importance" : "uniform";
     std::string bs;

@@ -41,7 +41,7 @@ struct MltOptions {
     int chains = 0;         // all batches together; 0 = default (see default_chain_count)
     int batches = 8;        // K
     int bootstrap = 0;      // N_b, all batches together; 0 = default_bootstrap_count
-    float p_large = 0.3f;
+    float p_large = -1.0f;  // < 0: default_large_step_probability(target)
     float p_flip = 0.1f;
     // Kelemen's small-step range [s1, s2] (ALGORITHM.md §3).
     float s1 = 1.0f / 1024.0f, s2 = 1.0f / 16.0f;
@@ -99,6 +99,7 @@ struct MltResult {
     int chains = 0;
     uint64_t bootstrap = 0; // the pool, all batches: --bootstrap rounded up to whole strata grids
     double pool_ess = 0;    // the pool's effective sample size per batch (mean over batches)
+    double p_large = 0;     // the large steps' probability used
     bool large_by_importance = false; // large steps drew their pixel by the importance
     MltStats stats;
     double seconds_bootstrap = 0, seconds_chains = 0;
@@ -120,6 +121,14 @@ int default_chain_count(double total_mutations, int batches);
 // itself is seen, whose paths need no exploring, and fewer chains measured worse there.
 uint32_t chains_per_batch_by_pool_ess(uint32_t planned, double pool_ess);
 constexpr uint32_t kMinChainsPerBatch = 64;
+
+// The probability of a large step when --plarge is not given: 0.3 (Kelemen et al. 2002's choice)
+// for the luminance and pair targets, 0.15 for the difference chain. The difference chain's
+// large steps are rarely accepted (Y|C^f - C^h| is zero over most of the space), and §3.1's
+// weights already count each one as an independent sample; fewer of them and more small steps
+// measured better in every bench case but one (README "Chains": 12 seeds, ours' relMSE -2 .. -7.5
+// %, the checkerboard +0.5 %), while a larger share (0.45 .. 0.8) lost on all seven.
+float default_large_step_probability(uint32_t target);
 
 // The default bootstrap pool, all batches together: 200000, or 8 samples per pixel where that is
 // more, so that start states and b' keep pace with the image size.
