@@ -100,31 +100,32 @@ void add_mlt_options(CLI::App& sub, MltOptions& o) {
     sub.add_option("--burnin", o.burnin,
                    "Mutations per chain run before the first splat (default 0)");
     sub.add_option_function<std::string>(
-           "--step-range",
-           [&o](const std::string& v) {
-               // S1:S2, each a number or a fraction such as 1/16; the chain's plan checks
-               // 0 < S1 <= S2 < 1.
-               auto number = [&v](const std::string& t) {
-                   size_t slash = t.find('/'), n = 0;
-                   double x = std::stod(t.substr(0, slash), &n);
-                   if (n != std::min(slash, t.size())) throw std::invalid_argument(v);
-                   if (slash == std::string::npos) return x;
-                   double d = std::stod(t.substr(slash + 1), &n);
-                   if (n != t.size() - slash - 1) throw std::invalid_argument(v);
-                   return x / d;
-               };
-               size_t colon = v.find(':');
-               try {
-                   if (colon == std::string::npos) throw std::invalid_argument(v);
-                   o.s1 = (float)number(v.substr(0, colon));
-                   o.s2 = (float)number(v.substr(colon + 1));
-               } catch (const std::exception&) {
-                   throw CLI::ValidationError("--step-range",
-                                              "expected S1:S2 (numbers or fractions, e.g. "
-                                              "1/1024:1/16), got '" + v + "'");
-               }
-           },
-           "Small-step sizes S1:S2 of Kelemen's perturbation (default 1/1024:1/16)");
+        "--step-range",
+        [&o](const std::string& v) {
+            // S1:S2, each a number or a fraction such as 1/16; the chain's plan checks
+            // 0 < S1 <= S2 < 1.
+            auto number = [&v](const std::string& t) {
+                size_t slash = t.find('/'), n = 0;
+                double x = std::stod(t.substr(0, slash), &n);
+                if (n != std::min(slash, t.size())) throw std::invalid_argument(v);
+                if (slash == std::string::npos) return x;
+                double d = std::stod(t.substr(slash + 1), &n);
+                if (n != t.size() - slash - 1) throw std::invalid_argument(v);
+                return x / d;
+            };
+            size_t colon = v.find(':');
+            try {
+                if (colon == std::string::npos) throw std::invalid_argument(v);
+                o.s1 = (float)number(v.substr(0, colon));
+                o.s2 = (float)number(v.substr(colon + 1));
+            } catch (const std::exception&) {
+                throw CLI::ValidationError("--step-range",
+                                           "expected S1:S2 (numbers or fractions, e.g. "
+                                           "1/512:1/32), got '" +
+                                               v + "'");
+            }
+        },
+        "Small-step sizes S1:S2 of Kelemen's perturbation (default 1/512:1/32)");
     sub.add_option_function<std::string>(
            "--large-steps",
            [&o](const std::string& v) { o.large_step_mis = v == "mis"; },

@@ -44,7 +44,7 @@ struct MltOptions {
     float p_large = -1.0f;  // < 0: default_large_step_probability(target)
     float p_flip = 0.1f;
     // Kelemen's small-step range [s1, s2] (ALGORITHM.md §3).
-    float s1 = 1.0f / 1024.0f, s2 = 1.0f / 16.0f;
+    float s1 = 1.0f / 512.0f, s2 = 1.0f / 32.0f;
     // ALGORITHM.md §3.1: large steps splatted as independent samples (the balance heuristic
     // between the chain and the uniform density), and b-hat_k from the batch's large steps as
     // well as its bootstrap pool, with the first-order correction that keeps batches

@@ -4,9 +4,9 @@
 //
 // Mutations are eager (every coordinate, every step; d is small) and symmetric, so the acceptance
 // is a = min(1, I(u', r') / I(u, r)). Small steps use Kelemen's exponential perturbation between
-// MltParams.s1 and s2, wrapped into [0, 1): by default 1/1024 and 1/16, chosen by measurement
-// (issue 11: Kelemen's 1/64 left small steps accepted 77-86 % of the time and the difference
-// chain's error at the block scale high; README "Chains").
+// MltParams.s1 and s2, wrapped into [0, 1): by default 1/512 and 1/32, chosen by measurement of
+// the final images (issue 11, README "Chains": against 1/1024 and 1/16, ours' relMSE fell 2-12 %
+// on every bench case and PSSMLT's 3-8 %; 1/64 and 1/128 for s2 lost).
 // Splats are expected values: the proposal with weight a (a + 1 for a large step under
 // ALGORITHM.md §3.1), the current state with 1 - a, each as C(state) / I(state) times
 // m = I / (I + lambda b') <= 1 (§3.1's balance heuristic between the chain and the large steps;
