@@ -333,7 +333,8 @@ std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool,
         record_chain_sizes();
     }
     // Systematic draws along the tiles' Morton order (start_states.h), one offset per batch: the
-    // batches stay independent, each chain's start is distributed as one draw in proportion to I.
+    // batches stay independent, and each sample's expected number of chains is that of
+    // independent draws in proportion to I.
     std::vector<uint32_t> start_index(chains);
     const std::vector<uint32_t> order = pool_tile_order(boot, p.strata_w, p.strata_h);
     for (int k = 0; k < K; ++k) {
