@@ -18,26 +18,26 @@
 #define MLTEDIT_SAMPLING_H
 
 #include "kernels/shared/core/compat.h"
+#include "kernels/shared/core/trig.h"
 
 MLT_FN float2 sample_uniform_disk_polar(float2 u) {
     float r = sqrt(u.x);
-    float phi = 2.0f * MLT_PI * u.y;
-    return make_float2(r * cos(phi), r * sin(phi));
+    float2 sc = sincos_2pi(u.y); // phi = 2 pi u1
+    return make_float2(r * sc.y, r * sc.x);
 }
 
 MLT_FN float2 sample_uniform_disk_concentric(float2 u) {
     float ox = 2.0f * u.x - 1.0f;
     float oy = 2.0f * u.y - 1.0f;
     if (ox == 0.0f && oy == 0.0f) return make_float2(0.0f, 0.0f);
-    float r, theta;
+    // theta = (pi/4)(oy/ox), or pi/2 - (pi/4)(ox/oy), whose cos and sin are the sin and cos of
+    // (pi/4)(ox/oy): either way an angle within pi/4 (trig.h).
     if (fabs(ox) > fabs(oy)) {
-        r = ox;
-        theta = 0.25f * MLT_PI * (oy / ox);
-    } else {
-        r = oy;
-        theta = 0.5f * MLT_PI - 0.25f * MLT_PI * (ox / oy);
+        float2 sc = sincos_quarter_pi(oy / ox);
+        return make_float2(ox * sc.y, ox * sc.x);
     }
-    return make_float2(r * cos(theta), r * sin(theta));
+    float2 sc = sincos_quarter_pi(ox / oy);
+    return make_float2(oy * sc.x, oy * sc.y);
 }
 
 // Do two directions of the local frame (z = normal) lie strictly on the same side of the surface?
@@ -60,8 +60,8 @@ MLT_FN float cosine_hemisphere_pdf(float cos_theta) {
 MLT_FN float3 sample_uniform_sphere(float2 u) {
     float z = 1.0f - 2.0f * u.x;
     float r = sqrt(fmax(0.0f, 1.0f - z * z));
-    float phi = 2.0f * MLT_PI * u.y;
-    return make_float3(r * cos(phi), r * sin(phi), z);
+    float2 sc = sincos_2pi(u.y); // phi = 2 pi u1
+    return make_float3(r * sc.y, r * sc.x, z);
 }
 
 MLT_FN float uniform_sphere_pdf(void) {
@@ -72,8 +72,8 @@ MLT_FN float uniform_sphere_pdf(void) {
 MLT_FN float3 sample_uniform_cone(float2 u, float cos_theta_max) {
     float cos_theta = (1.0f - u.x) + u.x * cos_theta_max;
     float sin_theta = sqrt(fmax(0.0f, 1.0f - cos_theta * cos_theta));
-    float phi = 2.0f * MLT_PI * u.y;
-    return make_float3(sin_theta * cos(phi), sin_theta * sin(phi), cos_theta);
+    float2 sc = sincos_2pi(u.y); // phi = 2 pi u1
+    return make_float3(sin_theta * sc.y, sin_theta * sc.x, cos_theta);
 }
 
 // Density of sample_uniform_cone. A cone of zero solid angle (cos_theta_max >= 1) is a delta

@@ -23,6 +23,7 @@
 #define MLTEDIT_ENVMAP_H
 
 #include "kernels/shared/core/compat.h"
+#include "kernels/shared/core/trig.h"
 
 #define MLT_ENVMAP_HEADER 16u
 #define MLT_ENVMAP_EQUAL_AREA 0u
@@ -173,9 +174,10 @@ MLT_FN int envmap_sample(const MLT_GLOBAL float* map, float2 u, float3* w, float
         wl = equal_area_square_to_sphere(uv);
         jacobian = 4.0f * MLT_PI;
     } else {
-        float theta = MLT_PI * uv.y, phi = 2.0f * MLT_PI * uv.x;
-        float sin_t = sin(theta);
-        wl = make_float3(sin_t * cos(phi), sin_t * sin(phi), cos(theta));
+        // theta = pi v, phi = 2 pi u (trig.h: no general argument reduction)
+        float2 sc_t = sincos_2pi(0.5f * uv.y), sc_p = sincos_2pi(uv.x);
+        float sin_t = sc_t.x;
+        wl = make_float3(sin_t * sc_p.y, sin_t * sc_p.x, sc_t.y);
         jacobian = 2.0f * MLT_PI * MLT_PI * sin_t;
     }
     if (!(jacobian > 0.0f)) return 0;

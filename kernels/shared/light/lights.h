@@ -133,9 +133,9 @@ MLT_FN void sample_area_light_point(const SceneView* sc, const Light* light, flo
             if (sin2_max < 0.00068523f) cos_t = safe_sqrt(1.0f - sin2_t);
             float cos_a = sin2_t / sqrt(sin2_max) + cos_t * safe_sqrt(1.0f - sin2_t / sin2_max);
             float sin_a = safe_sqrt(1.0f - cos_a * cos_a);
-            float phi = 2.0f * MLT_PI * u.y;
+            float2 sc = sincos_2pi(u.y); // phi = 2 pi u1
             Frame f = frame_from_normal(-wc);
-            dir = frame_to_world(f, make_float3(sin_a * cos(phi), sin_a * sin(phi), cos_a));
+            dir = frame_to_world(f, make_float3(sin_a * sc.y, sin_a * sc.x, cos_a));
         } else {
             dir = sample_uniform_sphere(u);
         }
