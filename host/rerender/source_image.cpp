@@ -1,7 +1,9 @@
 #include "host/rerender/source_image.h"
 #include "host/util/world.h"
 
+#include "host/cl/kernel_sources.h"
 #include "host/render/path_tracer.h"
+#include "host/util/hash.h"
 #include "host/upload/scene_hash.h"
 #include "meshio/image_io.h"
 
@@ -95,6 +97,19 @@ SourceImage read_and_check(const std::string& path, int w, int h, const std::str
     return src;
 }
 
+// What else decides a source render's bits besides the scene, spp, seed and roulette: the path
+// tracer's kernel text and the device that ran it. Part of the cache's file name, so that a
+// cached render is reused only where rendering again would give the same bits: after an upgrade
+// changed the kernels, or on another device, the rerender is the one a cold cache would give (a
+// stale entry is not wrong, only another sample, but "same seed, same image" then failed).
+uint64_t renderer_hash(const Device& device) {
+    const DeviceEntry& e = device.entry();
+    Fnv1a64 h;
+    h.add(assemble_kernel_program({"path_tracer.cl"}));
+    h.add(e.platform_name).add(e.device_name).add(e.device_version).add(e.driver_version);
+    return h.value();
+}
+
 } // namespace
 
 SourceImage obtain_source_image(Device& device, const cl::Program& program, const HostScene& s_host,
@@ -102,10 +117,11 @@ SourceImage obtain_source_image(Device& device, const cl::Program& program, cons
     const std::string hash = fmt::format("{:016x}", scene_hash(s_host));
     const int w = (int)s_host.info.width, h = (int)s_host.info.height;
     if (!r.path.empty()) return read_and_check(r.path, w, h, hash, r);
-    // Russian roulette changes the bits, not what is estimated: its renders get their own name
-    // (those of mltedit before roulette existed keep theirs, and are the "off" ones).
-    const std::string path = fmt::format("{}/sources/{}-{}spp-seed{}{}.exr", cache_root_dir(), hash,
-                                         r.spp, r.seed, r.russian_roulette ? "-rr" : "");
+    // Russian roulette changes the bits, not what is estimated: its renders get their own name;
+    // so do those of other kernels or devices (renderer_hash).
+    const std::string path =
+        fmt::format("{}/sources/{}-{}spp-seed{}{}-k{:016x}.exr", cache_root_dir(), hash, r.spp,
+                    r.seed, r.russian_roulette ? "-rr" : "", renderer_hash(device));
     if (!std::filesystem::exists(path)) {
         if (!r.quiet)
             fmt::print(stderr, "source: path tracing S at {} spp (cached as {})\n", r.spp, path);

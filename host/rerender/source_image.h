@@ -1,8 +1,8 @@
 // source_image.h: the high-quality source image H_M of S that every re-render starts from
 // (ALGORITHM.md §4): read from an EXR written by `mltedit render` and checked against the scene,
 // or path traced and cached under mltedit's cache folder (cache_root_dir()/sources), keyed by the
-// scene's hash (resolution and maxdepth included), spp and seed, so the next edit of the same
-// scene reuses it.
+// scene's hash (resolution and maxdepth included), spp, seed, roulette, and the path tracer's
+// kernels and device, so the next edit of the same scene reuses it where it would render the same.
 #pragma once
 
 #include "host/cl/device.h"
