@@ -196,6 +196,10 @@ TEST_CASE("a rerender's snapshots are valid: step 1's CV alone, then the three e
     o.quiet = true;
     o.mlt.batches = 16;
     o.mlt.chains = 1024;
+    // A first run without snapshots compiles what PoCL compiles at a kernel's first launch (its
+    // work-group code, seconds on a cold cache): inside the timed run it pushed every step-2
+    // snapshot past the end, and the test failed on a fresh cache.
+    rerender(test::test_device(), test::test_program(), dscene, src, o);
     SamplingControl control(0, 0.02);
     o.control = &control;
     std::optional<RerenderOutput> in_step1, in_step2;
