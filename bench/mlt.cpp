@@ -14,10 +14,13 @@
 //               mutations (spp x pixels), instead of the pssmlt/difference/pair runs;
 //   summary     the two ratios of the issue with their targets:
 //               mlt_over_pt = PSSMLT mutations/s (chain phase) / PT paths/s        (>= 0.9),
-//               two_scene_cost = two-scene s per mutation / single-scene s per mutation (<= 1.15).
+//               two_scene_cost = two-scene s per mutation / single-scene s per mutation (<= 1.15),
+//               two_scene_cost_per_ray = the same per traced ray (issue 12's own measure: the
+//               chains prefer different paths, longer ones for an edited glossy surface).
 // Every run is preceded by an untimed warm-up with the same launch sizes (one mutation per
 // chain, one sample per pixel), so PoCL's per-size kernel specialisation is not timed; the best of
-// --repeat timed runs is reported. peak_rss_mib is the process's peak so far (getrusage).
+// --repeat timed runs is reported, the kinds interleaved round by round. peak_rss_mib is the
+// process's peak so far (getrusage).
 #include "host/cl/device.h"
 #include "host/cl/kernel_program.h"
 #include "host/render/path_tracer.h"
@@ -31,6 +34,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <sys/resource.h>
 #include <thread>
@@ -66,17 +70,26 @@ double chain_rate(const MltResult& r) {
     return r.mutations / r.seconds_chains;
 }
 
-// Best (shortest chain phase) of `repeat` runs after one warm-up of the same launch sizes.
-MltResult timed_mlt(Device& device, const cl::Program& program, const DeviceScene& scene,
-                    MltOptions o, bool warmup, int repeat) {
+MltOptions with_chains(const DeviceScene& scene, MltOptions o) {
     const double pixels = (double)scene.info.width * scene.info.height;
     if (o.chains <= 0) o.chains = default_chain_count(o.spp * pixels, o.batches);
     o.quiet = true;
-    if (warmup) {
-        MltOptions w = o;
-        w.spp = o.chains / pixels; // one mutation per chain
-        run_mlt(device, program, scene, w);
-    }
+    return o;
+}
+
+// An untimed run with the launch sizes of o: one mutation per chain.
+void warm_up_mlt(Device& device, const cl::Program& program, const DeviceScene& scene,
+                 MltOptions o) {
+    o = with_chains(scene, o);
+    o.spp = o.chains / ((double)scene.info.width * scene.info.height);
+    run_mlt(device, program, scene, o);
+}
+
+// Best (shortest chain phase) of `repeat` runs, after one warm-up of the same launch sizes.
+MltResult timed_mlt(Device& device, const cl::Program& program, const DeviceScene& scene,
+                    MltOptions o, bool warmup, int repeat) {
+    o = with_chains(scene, o);
+    if (warmup) warm_up_mlt(device, program, scene, o);
     MltResult best;
     const uint32_t seed = o.seed;
     for (int r = 0; r < std::max(repeat, 1); ++r) {
@@ -170,7 +183,12 @@ int main(int argc, char** argv) {
         const std::string ctx =
             context_fields(device, info, scene_path, edit_path, mo.russian_roulette);
 
-        // (a) Path tracing at the same spp: the reference paths/s.
+        // (a) Path tracing at the same spp: the reference paths/s. (b) Single-scene PSSMLT.
+        // (c) With --edit, the two-scene chains: step 1's difference target and step 2's pair
+        // target. Each kind is warmed up once, then the --repeat rounds run every kind in turn
+        // and the best (shortest) of each is reported: on a shared machine a burst of load lasts
+        // seconds, and runs of one kind after another put it into one ratio's side only (run in
+        // turn, the same single-scene chain read 0.68 and 1.24 x PT in one report, 2026-12-22).
         PathTraceOptions pt;
         pt.spp = std::max(1, (int)std::lround(mo.spp));
         pt.seed = mo.seed;
@@ -181,11 +199,40 @@ int main(int argc, char** argv) {
             w.spp = 1;
             render_path_traced(device, program, single, w);
         }
+        std::optional<DeviceScene> two;
+        if (!edit_path.empty()) {
+            SceneDesc target = apply_edit(source, edit_path);
+            two = upload_scene(device, prepare_scene(source, &target, ov));
+        }
+        auto chain_options = [&](uint32_t target) {
+            MltOptions o = mo;
+            o.target = target;
+            return o;
+        };
+        const std::vector<uint32_t> chain_targets =
+            two ? std::vector<uint32_t>{MLT_TARGET_LUMINANCE, MLT_TARGET_DIFFERENCE,
+                                        MLT_TARGET_PAIR}
+                : std::vector<uint32_t>{MLT_TARGET_LUMINANCE};
+        auto scene_of = [&](uint32_t t) -> const DeviceScene& {
+            return t == MLT_TARGET_LUMINANCE ? single : *two;
+        };
+        if (warmup && sweep_counts.empty())
+            for (uint32_t t : chain_targets)
+                warm_up_mlt(device, program, scene_of(t), chain_options(t));
         RenderedImage best;
+        std::vector<MltResult> chain_best(chain_targets.size());
         for (int r = 0; r < std::max(repeat, 1); ++r) {
             pt.seed = mo.seed + (uint32_t)r;
             RenderedImage run = render_path_traced(device, program, single, pt);
             if (r == 0 || run.seconds < best.seconds) best = std::move(run);
+            if (!sweep_counts.empty()) continue;
+            for (size_t k = 0; k < chain_targets.size(); ++k) {
+                MltOptions o = chain_options(chain_targets[k]);
+                o.seed = mo.seed + (uint32_t)r;
+                MltResult m = timed_mlt(device, program, scene_of(chain_targets[k]), o, false, 1);
+                if (r == 0 || m.seconds_chains < chain_best[k].seconds_chains)
+                    chain_best[k] = std::move(m);
+            }
         }
         const double pt_rate = best.paths / best.seconds;
         fmt::print("run=pt {} spp={} paths={} paths_per_s={:.4g} rays_per_s={:.4g} "
@@ -212,43 +259,35 @@ int main(int argc, char** argv) {
             return 0;
         }
 
-        // (b) Single-scene PSSMLT.
-        MltOptions o1 = mo;
-        o1.target = MLT_TARGET_LUMINANCE;
-        MltResult r1 = timed_mlt(device, program, single, o1, warmup, repeat);
+        const MltResult& r1 = chain_best[0];
         const double mlt_over_pt = chain_rate(r1) / pt_rate;
         fmt::print("run=pssmlt {} {} mlt_over_pt={:.3f}\n", ctx, mlt_fields(r1, mo.spp, dims),
                    mlt_over_pt);
         std::fflush(stdout);
         std::string summary = fmt::format("run=summary {} mlt_over_pt={:.3f} mlt_over_pt_ok={}",
                                           ctx, mlt_over_pt, mlt_over_pt >= 0.9 ? "yes" : "no");
-
-        // (c) Two-scene chains: step 1's difference target and step 2's pair target.
-        if (!edit_path.empty()) {
-            SceneDesc target = apply_edit(source, edit_path);
-            HostScene host_st = prepare_scene(source, &target, ov);
-            DeviceScene two = upload_scene(device, host_st);
+        if (two) {
             const double single_cost = r1.seconds_chains / r1.mutations;
-            double worst = 0;
-            for (uint32_t t : {MLT_TARGET_DIFFERENCE, MLT_TARGET_PAIR}) {
-                MltOptions o = mo;
-                o.target = t;
-                MltResult r = timed_mlt(device, program, two, o, warmup, repeat);
+            const double single_ray = r1.seconds_chains / (double)r1.stats.counts[MLT_STAT_RAYS];
+            double worst = 0, worst_ray = 0;
+            for (size_t k = 1; k < chain_targets.size(); ++k) {
+                const MltResult& r = chain_best[k];
                 const double cost = (r.seconds_chains / r.mutations) / single_cost;
                 // The same per ray: the chains sample different paths, so this separates the
                 // cost of evaluating two scenes from the cost of the paths they prefer.
-                const double single_ray =
-                    r1.seconds_chains / (double)r1.stats.counts[MLT_STAT_RAYS];
                 const double ray_cost =
                     (r.seconds_chains / (double)r.stats.counts[MLT_STAT_RAYS]) / single_ray;
                 worst = std::max(worst, cost);
+                worst_ray = std::max(worst_ray, ray_cost);
                 fmt::print("run={} {} {} two_scene_cost={:.3f} two_scene_cost_per_ray={:.3f}\n",
-                           t == MLT_TARGET_PAIR ? "pair" : "difference", ctx,
+                           chain_targets[k] == MLT_TARGET_PAIR ? "pair" : "difference", ctx,
                            mlt_fields(r, mo.spp, dims), cost, ray_cost);
                 std::fflush(stdout);
             }
-            summary += fmt::format(" two_scene_cost={:.3f} two_scene_cost_ok={}", worst,
-                                   worst <= 1.15 ? "yes" : "no");
+            summary += fmt::format(" two_scene_cost={:.3f} two_scene_cost_ok={}"
+                                   " two_scene_cost_per_ray={:.3f} two_scene_cost_per_ray_ok={}",
+                                   worst, worst <= 1.15 ? "yes" : "no", worst_ray,
+                                   worst_ray <= 1.15 ? "yes" : "no");
         }
         fmt::print("{}\n", summary);
     } catch (const std::exception& e) {

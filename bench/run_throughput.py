@@ -134,10 +134,15 @@ def measure(args, bins, device):
     with tempfile.TemporaryDirectory(prefix="mltedit-terrain-") as tmp:
         b.run("terrain (generated)", [bins["pathtrace"], gen_mesh.write_scene(tmp)] +
               cornell + ["--repeat", 3, "--rr", "off"])
+    # The chains' runs are the best of 5 (bench_mlt interleaves them with PT's): on a shared
+    # virtual machine, single runs one after another gave the same single-scene chain 0.68 and
+    # 1.24 x PT in one report (2026-12-22).
     for edit in CORNELL_EDITS:
         name = os.path.splitext(os.path.basename(edit))[0]
-        b.run(f"cornell/{name}", [bins["mlt"], CORNELL, "--edit", edit] + cornell)
-    b.run("veach-mis/glossy-rough", [bins["mlt"], veach(args), "--edit", VEACH_EDIT] + veach_opts)
+        b.run(f"cornell/{name}", [bins["mlt"], CORNELL, "--edit", edit] + cornell +
+              ["--repeat", 5])
+    b.run("veach-mis/glossy-rough", [bins["mlt"], veach(args), "--edit", VEACH_EDIT] + veach_opts +
+          ["--repeat", 5])
     b.run("cornell/sweep", [bins["mlt"], CORNELL] + cornell + ["--chains-sweep", args.sweep])
     for res in ("256x256", "1024x1024"):
         b.run("postprocess", [bins["postprocess"], "--resolution", res, "--repeat", 3])
@@ -182,8 +187,11 @@ def header(first, args, elapsed, command):
         f"Cornell box 256x256, veach-mis {args.veach_res}",
         f"- command: `{command}`", "",
         "Per core = divided by the device's compute units. Ratios: PSSMLT mutations/s over PT",
-        "paths/s at the same spp (target >= 0.9); two-scene seconds per mutation over single-scene",
-        '(target <= 1.15). Chain figures are the chain phase; "with bootstrap" adds the bootstrap.',
+        "paths/s at the same spp (target >= 0.9); two-scene seconds per ray over single-scene",
+        "(target <= 1.15, issue 12's measure; per mutation too, as the chains trace different",
+        'paths). Chain figures are the chain phase; "with bootstrap" adds the bootstrap.',
+        "bench_mlt interleaves its runs of a case (PT, PSSMLT, difference, pair, best of 5 each),",
+        "so its peak RSS is the case's process peak over all of them, in every row.",
         ""]
 
 
@@ -249,9 +257,12 @@ def acceptance(f, flips):
 def targets(lines):
     out = ["## Targets", "",
            *bl.table_head("case", "PSSMLT / PT (>= 0.9)",
-                          "two-scene cost (<= 1.15, worse of difference and pair)")]
+                          "two-scene cost per ray (<= 1.15, worse of difference and pair)",
+                          "the same per mutation")]
     for c, f in rows(lines, lambda c, line, f: f["run"] == "summary"):
         out.append(bl.table_row(c, f"{f['mlt_over_pt']} ({f['mlt_over_pt_ok']})",
+                                f"{f['two_scene_cost_per_ray']} "
+                                f"({f['two_scene_cost_per_ray_ok']})",
                                 f"{f['two_scene_cost']} ({f['two_scene_cost_ok']})"))
     return out + [""]
 
