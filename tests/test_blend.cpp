@@ -1,6 +1,7 @@
 // The blend of host/rerender/blend.h (ALGORITHM.md §5): BLUE weights on hand-worked and random Σ,
-// every fallback path, Σ assembled from batch and per-sample moments, and a Monte Carlo check that
-// the blend of unbiased correlated estimates is unbiased with the predicted variance wᵀΣw.
+// every fallback path, the consistency test that leaves out a step-2 estimate contradicting CV,
+// Σ assembled from batch and per-sample moments, and a Monte Carlo check that the blend of
+// unbiased correlated estimates is unbiased with the predicted variance wᵀΣw.
 #include "host/rerender/blend.h"
 #include "host/render/estimators.h"
 #include "tests/support/stats.h"
@@ -267,6 +268,33 @@ TEST_CASE("blend_images: weights, variance, paths and the no-step-2 flag", "[ble
     CHECK(r2.rgb[1] == Approx(2).margin(1e-5));
     CHECK(r2.variance[0] == Approx(0.75).margin(1e-6));
     CHECK_THROWS_AS(blend_images(cv, reuse, ren, {1, 2, 3}), std::invalid_argument);
+}
+
+TEST_CASE("a step-2 estimate that contradicts CV beyond 5 sigma is left out", "[blend]") {
+    // Σ = diag(1, 1, 1) per pixel (channel sums), so Var(X_a - X_cv) = 2 and the bound on the
+    // channels' summed squared difference is 25 * 2 = 50.
+    const std::vector<float> sigma = {1, 0, 0, 1, 0, 1, 1, 0, 0, 1, 0, 1, 1, 0, 0, 1, 0, 1};
+    // Pixel 0: re-render 4 off in every channel (48 < 50): kept, BLUE thirds. Pixel 1: re-render
+    // 5 off (75 > 50): left out, CV and reuse halves. Pixel 2: both step-2 estimates 5 off: CV.
+    const std::vector<float> cv = {1, 1, 1, 1, 1, 1, 1, 1, 1};
+    const std::vector<float> reuse = {1, 1, 1, 2, 2, 2, 6, 6, 6};
+    const std::vector<float> ren = {5, 5, 5, 6, 6, 6, 6, 6, 6};
+    BlendResult r = blend_images(cv, reuse, ren, sigma, {});
+    CHECK(r.path[0] == (uint8_t)BlendPath::Blue);
+    CHECK(r.weights[2] == Approx(1.0 / 3.0).margin(1e-6));
+    CHECK(r.path[1] == (uint8_t)BlendPath::Inconsistent);
+    CHECK(r.weights[3] == Approx(0.5).margin(1e-6));
+    CHECK(r.weights[4] == Approx(0.5).margin(1e-6));
+    CHECK(r.weights[5] == 0.0f);
+    CHECK(r.rgb[3] == Approx(1.5).margin(1e-5));
+    CHECK(r.variance[1] == Approx(0.5).margin(1e-6)); // wᵀΣw of the two kept
+    CHECK(r.path[2] == (uint8_t)BlendPath::Inconsistent);
+    CHECK(r.weights[6] == 1.0f);
+    CHECK(r.rgb[6] == 1.0f);
+    CHECK(r.path_counts[(int)BlendPath::Inconsistent] == 2);
+    // RJN16's 2x2 blend is the paper's, without the test.
+    BlendResult r2 = blend_images_2({0, 0, 0}, {10, 10, 10}, {1, 0, 1});
+    CHECK(r2.weights[0] == Approx(0.5).margin(1e-6));
 }
 
 TEST_CASE("the blend of unbiased correlated estimates is unbiased with variance wᵀΣw", "[blend]") {

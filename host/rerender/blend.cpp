@@ -6,7 +6,9 @@
 // Σ_aa (take w = the a-th unit vector). Σ is estimated, so it is regularised to Σ' = Σ + λI,
 // λ = 1e-6 tr(Σ), and factored Σ' = LLᵀ; Σ⁻¹e is then two triangular solves. If the factorisation
 // fails (Σ' not positive definite) or Σ holds a non-finite value, the pixel falls back to
-// inverse-variance weights w_a ∝ 1/Σ_aa, the BLUE of uncorrelated estimates.
+// inverse-variance weights w_a ∝ 1/Σ_aa, the BLUE of uncorrelated estimates. Of the three
+// estimates of ours, one that contradicts CV beyond its stated error is left out first
+// (consistent_blue).
 #include "host/rerender/blend.h"
 
 #include "host/render/estimators.h"
@@ -28,6 +30,8 @@ const char* blend_path_name(BlendPath path) {
         return "first-only";
     case BlendPath::NoStep2:
         return "no-step2";
+    case BlendPath::Inconsistent:
+        return "inconsistent";
     }
     return "?";
 }
@@ -111,6 +115,51 @@ void unpack_sigma(const float* p, int n, double s[3][3]) {
             s[i][j] = s[j][i] = p[e++];
 }
 
+// The step-2 estimates (reuse, re-render) that disagree with CV by more than kConsistencyZ
+// standard deviations of their difference, Var(X_a - X_cv) = Σ_aa + Σ_00 - 2 Σ_0a (all channels
+// together), are left out and the BLUE weights of the rest used. Why: the chains' variances are
+// estimated from K = 8 batch means, which cannot see a heavy tail that every batch missed. On
+// veach-mis a small, very bright light's edge pixels read about a third of their value in the
+// step-2 re-render in seed after seed (its pool's ESS was 21 a batch), with a batch variance so
+// small that the blend gave it a quarter of the weight: one or two pixels then held 90 - 99 % of
+// the image's squared error (RMSE 0.11 - 0.97 over six seeds). CV, H_M plus step 1's D, carries
+// H_M's per-sample variance, the one that does see its samples. With z = 5 a pixel whose
+// variances are right is left out about once in 10^6 (Gaussian tails), so the blend's bias is
+// nil where the estimates agree; z = 4 cost 2 % relMSE on the checker wall (variances filtered
+// across texture edges are too small there), z = 6 missed one of six veach-mis seeds.
+constexpr double kConsistencyZ = 5.0;
+
+BlendWeights consistent_blue(const std::vector<const std::vector<float>*>& est,
+                             const double s[3][3], int n, size_t i) {
+    if (n != 3) return blue_weights(s, n); // RJN16's 2x2 blend stays the paper's
+    int keep[3] = {0, 0, 0}, m = 1;
+    for (int a = 1; a < n; ++a) {
+        double d2 = 0;
+        for (int c = 0; c < 3; ++c) {
+            const double d = (double)(*est[a])[3 * i + c] - (double)(*est[0])[3 * i + c];
+            d2 += d * d;
+        }
+        const double v = s[a][a] + s[0][0] - 2.0 * s[0][a];
+        // Only a stated positive variance can be contradicted; Σ = 0 is blue_weights' case.
+        if (!(v > 0.0 && d2 > kConsistencyZ * kConsistencyZ * v)) keep[m++] = a;
+    }
+    if (m == n) return blue_weights(s, n);
+    BlendWeights b;
+    if (m == 1) {
+        b = first_only(BlendPath::Inconsistent);
+        return b;
+    }
+    double sub[3][3] = {};
+    for (int x = 0; x < m; ++x)
+        for (int y = 0; y < m; ++y)
+            sub[x][y] = s[keep[x]][keep[y]];
+    const BlendWeights r = blue_weights(sub, m);
+    b.path = BlendPath::Inconsistent;
+    for (int x = 0; x < m; ++x)
+        b.w[keep[x]] = r.w[x];
+    return b;
+}
+
 BlendResult blend_n(const std::vector<const std::vector<float>*>& est,
                     const std::vector<float>& sigma, const std::vector<uint8_t>& has_step2) {
     const int n = (int)est.size();
@@ -133,7 +182,7 @@ BlendResult blend_n(const std::vector<const std::vector<float>*>& est,
     for (size_t i = 0; i < pixels; ++i) {
         double s[3][3];
         unpack_sigma(&sigma[i * entries], n, s);
-        BlendWeights b = (has_step2.empty() || has_step2[i]) ? blue_weights(s, n)
+        BlendWeights b = (has_step2.empty() || has_step2[i]) ? consistent_blue(est, s, n, i)
                                                              : first_only(BlendPath::NoStep2);
         const double var = quadratic_form(b.w, s, n);
         for (int c = 0; c < 3; ++c) {

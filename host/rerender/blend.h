@@ -26,8 +26,9 @@ enum class BlendPath : uint8_t {
     InverseVariance = 1, // Cholesky failed or an entry is not finite: w_a ∝ 1 / Σ_aa
     FirstOnly = 2,       // tr(Σ) = 0, or no estimate with a usable variance: estimate 1 alone
     NoStep2 = 3,         // the pixel got no step-2 samples: CV alone (blend_images only)
+    Inconsistent = 4,    // a step-2 estimate contradicted CV by > 5 sigma: BLUE of the rest
 };
-constexpr int kBlendPathCount = 4;
+constexpr int kBlendPathCount = 5;
 const char* blend_path_name(BlendPath path);
 
 struct BlendWeights {
