@@ -118,10 +118,11 @@ void unpack_sigma(const float* p, int n, double s[3][3]) {
 // The step-2 estimates (reuse, re-render) that disagree with CV by more than kConsistencyZ
 // standard deviations of their difference, Var(X_a - X_cv) = Σ_aa + Σ_00 - 2 Σ_0a (all channels
 // together), are left out and the BLUE weights of the rest used. Why: the chains' variances are
-// estimated from K = 8 batch means, which cannot see a heavy tail that every batch missed. On
+// estimated from K = 8 batch means, which cannot see an error that every batch shares. On
 // veach-mis a small, very bright light's edge pixels read about a third of their value in the
 // step-2 re-render in seed after seed (its pool's ESS was 21 a batch), with a batch variance so
-// small that the blend gave it a quarter of the weight: one or two pixels then held 90 - 99 % of
+// small that the blend gave it a quarter of the weight (a tail that every batch missed, or a
+// bias of the chain at that edge: not settled): one or two pixels then held 90 - 99 % of
 // the image's squared error (RMSE 0.11 - 0.97 over six seeds). CV, H_M plus step 1's D, carries
 // H_M's per-sample variance, the one that does see its samples. With z = 5 a pixel whose
 // variances are right is left out about once in 10^6 (Gaussian tails), so the blend's bias is

@@ -8,7 +8,7 @@
 //
 // The polynomials are the Taylor series of sin and cos through x^9 and x^10: on |x| <= pi/4 the
 // first omitted terms are below (pi/4)^11 / 11! = 2e-9 and (pi/4)^12 / 12! = 1e-10, far below a
-// float's half ulp, so the error is Horner's rounding, about 1 ulp (tests/test_sampling_trig.cpp
+// float's half ulp, so the error is Horner's rounding, about 1 ulp (tests/test_trig.cpp
 // checks 2e-7 absolute against double precision).
 #ifndef MLTEDIT_TRIG_H
 #define MLTEDIT_TRIG_H
@@ -29,7 +29,7 @@ MLT_FN float2 sincos_quarter_pi(float g) {
     return make_float2(s, c);
 }
 
-// (sin, cos) of 2 pi u, u in [0, 1] (any finite u works; the quadrant wraps).
+// (sin, cos) of 2 pi u for the samplers' u in [0, 1] (the reduction stays exact for |u| < 2^20).
 MLT_FN float2 sincos_2pi(float u) {
     const float t = 4.0f * u;       // exact
     const float q = rint(t);        // the nearest quadrant boundary
