@@ -280,6 +280,22 @@ def measure(m, case, method, spp, source, reference, seed, out, region=None, qui
     return figures
 
 
+def interleaved_rounds(rounds, threads, runners, label):
+    """Runs every (name, run) of `runners` at every thread count in turn, round after round, so
+    that a burst of load on a shared machine hits them alike; returns {(name, threads): [result of
+    run(threads) per round]}, a None result (the runner could not run) left out. Each run is
+    logged to stderr as 'name threads=T ' + label(result)."""
+    results = {(name, t): [] for name, _ in runners for t in threads}
+    for _ in range(rounds):
+        for t in threads:
+            for name, run in runners:
+                r = run(t)
+                if r is not None:
+                    results[(name, t)].append(r)
+                print(f"{name} threads={t} {label(r)}", file=sys.stderr, flush=True)
+    return results
+
+
 def mean_std(xs):
     xs = [x for x in xs if x is not None]
     if not xs:

@@ -113,20 +113,18 @@ def main():
     try:
         exe = build_embree(tmp)
         t0, start = bl.utc_now(), time.monotonic()
-        rates = {}
-        meta = {}
-        for _ in range(args.rounds):
-            for t in threads:
-                for name, run in (("embree", lambda t: embree_rate(exe, tris, args.spp, t)),
-                                  ("mltedit", lambda t: mltedit_rate(args.build, args.spp, t))):
-                    r, per_path, version = run(t)
-                    rates.setdefault((name, t), []).append(r)
-                    meta[name] = (per_path, version or meta.get(name, (0, None))[1])
-                    print(f"{name} threads={t} rays_per_s={r:.4g}", file=sys.stderr, flush=True)
+        runs = bl.interleaved_rounds(
+            args.rounds, threads,
+            [("embree", lambda t: embree_rate(exe, tris, args.spp, t)),
+             ("mltedit", lambda t: mltedit_rate(args.build, args.spp, t))],
+            lambda r: f"rays_per_s={r[0]:.4g}")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+    rates = {k: [r[0] for r in v] for k, v in runs.items()}
     med = {k: statistics.median(v) for k, v in rates.items()}
-    version = meta["embree"][1]
+    # rays per path and Embree's version: the same in every run of a renderer
+    per_path = {name: runs[(name, threads[0])][-1][1] for name in ("embree", "mltedit")}
+    version = runs[("embree", threads[0])][-1][2]
     lines = ["# Peers: rays/s against Embree (bench/embree_rays.py)", "",
              bl.date_line(t0, time.monotonic() - start),
              f"- scene: ../shared/scenes/cornell-box ({len(tris)} triangles), 256x256, "
@@ -142,7 +140,7 @@ def main():
                         ("mltedit", "mltedit path tracing (bench_pathtrace --rr off)")):
         cells = [f"{med[(name, t)] / t / 1e6:.2f}" for t in threads]
         ratios = [f"{med[(name, t)] / med[('embree', t)]:.2f}" for t in threads]
-        lines.append(bl.table_row(label, f"{meta[name][0]:.2f}", *cells, *ratios))
+        lines.append(bl.table_row(label, f"{per_path[name]:.2f}", *cells, *ratios))
     lines += ["", "Raw rays/s: " + "; ".join(f"{n} x{t}: {[round(x) for x in v]}"
                                               for (n, t), v in rates.items()), "",
               "Embree's figure is its traversal with the least shading that chooses the rays; "

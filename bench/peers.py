@@ -98,14 +98,7 @@ def main():
                ("mltedit `render --integrator path` (--rr on, the default)",
                 lambda t: mltedit_seconds(args.build, args.spp, t, "on"))]
     t0, start = bl.utc_now(), time.monotonic()
-    times = {(name, t): [] for name, _ in runners for t in threads}
-    for _ in range(args.rounds):
-        for t in threads:
-            for name, run in runners:
-                s = run(t)
-                if s is not None:
-                    times[(name, t)].append(s)
-                print(f"{name} threads={t} seconds={s}", file=sys.stderr, flush=True)
+    times = bl.interleaved_rounds(args.rounds, threads, runners, lambda s: f"seconds={s}")
     rate = {k: paths / statistics.median(v) / 1e6 for k, v in times.items() if v}
     llvm = runners[0][0]
     lines = ["# Peers: path tracing against Mitsuba 3 (bench/peers.py)", "",
