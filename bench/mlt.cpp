@@ -200,7 +200,7 @@ int main(int argc, char** argv) {
             render_path_traced(device, program, single, w);
         }
         std::optional<DeviceScene> two;
-        if (!edit_path.empty()) {
+        if (!edit_path.empty() && sweep_counts.empty()) { // the sweep runs single-scene only
             SceneDesc target = apply_edit(source, edit_path);
             two = upload_scene(device, prepare_scene(source, &target, ov));
         }
