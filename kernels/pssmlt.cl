@@ -1,9 +1,11 @@
 // pssmlt.cl: Kelemen-style Metropolis chains in primary sample space, one chain per work-item,
 // single-scene (state u) or two-scene (state (u, r)), ALGORITHM.md §3. No barriers, no local
-// memory: chains are independent. Two kernels, run by host/render/pssmlt.cpp:
+// memory: chains are independent. Three kernels, run by host/render/pssmlt.cpp:
 //   mlt_start  init = 0: I of bootstrap sample i of batch k (u and r from the stream (seed, k, i),
-//              the raster dimensions stratified over the image); init = 1: chain c starts at the
-//              bootstrap sample the host drew for it, replayed exactly
+//              the raster dimensions stratified over the image), and its C^h, C^f when the pool
+//              is splatted; init = 1: chain c starts at the bootstrap sample the host drew for
+//              it, replayed exactly
+//   mlt_pool_splat  the pool's samples into the films, once b' is fixed
 //   mlt_step   `mutations` Metropolis steps per chain, splatting expected values and counting
 //              the states each pixel holds (visits)
 #include "kernels/shared/integrator/mlt_chain.h"
@@ -49,15 +51,20 @@ MLT_FN float mlt_checked_target(const MltParams* p, PathResult* pr, float imp, u
 // plain Kelemen). q is the large steps' density at the state's pixel relative to uniform: 1, or
 // q_j when they are drawn by importance (§3.1 with the large-step density lambda q instead of
 // lambda: the chain gives the integral of pi C / (pi + lambda q), the large steps that of
-// lambda q C / (pi + lambda q), together that of C). With lambda_b > 0 the same splat times m
+// lambda q C / (pi + lambda q), together that of C). The bootstrap pool, when splatted, is a
+// third technique of the same heuristic: n_b uniform samples per batch beside its M mutations add
+// lambda_B = n_b / (|R| M) to the uniform density (lambda_boot = lambda_B b'), so m = I / (I +
+// lambda b' q + lambda_B b') for every splat, the pool's included; the chain then gives the
+// integral of pi C / (pi + ...), the large steps lambda q C / (...), the pool lambda_B C / (...),
+// together that of C again (per batch, b' as in §3.1). With lambda_b > 0 the same splat times m
 // again goes into film S, the first-order sensitivity to b' that the host's correction
 // (b-hat_k / b' - 1) S multiplies (§3.1, step 2): d/db' of b' C / (I + lambda b' q) is
 // C I / (I + lambda b' q)^2, the splat times m.
 MLT_FN void mlt_splat_state(__global long* film_a, __global long* film_b, __global long* film_s,
                             __global long* moments, const MltParams* p, uint pixel, float3 c_s,
                             float3 c_t, float I, float imp, float q, float w, uint* clamped) {
-    if (!(w > 0.0f) || !(I > 0.0f)) return;
-    const float m = p->lambda_b > 0.0f ? I / (I + p->lambda_b * q) : 1.0f;
+    if (!(fabs(w) > 0.0f) || !(I > 0.0f)) return; // w < 0: mlt_pool_splat's correction
+    const float m = p->lambda_b > 0.0f ? I / (I + p->lambda_b * q + p->lambda_boot) : 1.0f;
     const int pair = p->target == MLT_TARGET_PAIR;
     float3 x, y = (float3)(0.0f);
     if (p->target == MLT_TARGET_LUMINANCE) {
@@ -89,7 +96,8 @@ MLT_FN void mlt_splat_state(__global long* film_a, __global long* film_b, __glob
 // sample replayed exactly (the same stream), its u into u_cur and its state into states.
 __kernel void mlt_start(MLT_SCENE_KERNEL_ARGS, MltParams p, uint init,
                         __global const float* importance, __global const uint* start,
-                        __global float* target_out, __global uint* pixel_out, __global float* u_cur,
+                        __global float* target_out, __global uint* pixel_out,
+                        __global float* pool_c, __global float* u_cur,
                         __global ChainState* states) {
     uint id = p.first + get_global_id(0);
     if (id >= p.last) return;
@@ -113,6 +121,11 @@ __kernel void mlt_start(MLT_SCENE_KERNEL_ARGS, MltParams p, uint init,
     if (!init) {
         target_out[id] = I;
         pixel_out[id] = pixel;
+        if (p.pool_splat) {
+            __global float* c = pool_c + (size_t)id * 6u;
+            c[0] = pr.c[0].x, c[1] = pr.c[0].y, c[2] = pr.c[0].z;
+            c[3] = pr.c[1].x, c[4] = pr.c[1].y, c[5] = pr.c[1].z;
+        }
         return;
     }
     __global float* u = u_cur + (size_t)id * p.dims;
@@ -130,6 +143,38 @@ __kernel void mlt_start(MLT_SCENE_KERNEL_ARGS, MltParams p, uint init,
     st.large_sum = st.large_comp = 0.0f;
     st.pad[0] = st.pad[1] = st.pad[2] = st.pad[3] = 0u;
     states[id] = st;
+}
+
+// The bootstrap pool's samples splatted as independent uniform samples, after b' is fixed: weight
+// `weight` each, with the same balance-heuristic splat as the chains' (mlt_splat_state), so the
+// pool is a third technique beside the chain and its large steps (ALGORITHM.md §3.1).
+__kernel void mlt_pool_splat(MltParams p, float weight, __global const float* importance,
+                             __global const uint* pixel_cdf, __global const float* targets,
+                             __global const uint* pool_pixels, __global const float* pool_c,
+                             __global long* film_a, __global long* film_b, __global long* film_s,
+                             __global long* moments, __global uint* stats) {
+    uint id = p.first + get_global_id(0);
+    if (id >= p.last) return;
+    const float I = targets[id];
+    if (!(I > 0.0f)) return;
+    uint batch = id / p.bootstrap_per_batch;
+    size_t film_offset = (size_t)batch * p.pixels * 3u;
+    const int pair = p.target == MLT_TARGET_PAIR;
+    __global long* fa = film_a + film_offset;
+    __global long* fb = film_b + (pair ? film_offset : 0u);
+    __global long* fs = film_s + film_offset * (pair ? 2u : 1u);
+    __global long* fm =
+        moments + (p.per_sample ? (size_t)batch * p.pixels * MLT_MOMENTS_PER_PIXEL : 0u);
+    const uint pixel = pool_pixels[id];
+    __global const float* c = pool_c + (size_t)id * 6u;
+    const float3 cs = (float3)(c[0], c[1], c[2]), ct = (float3)(c[3], c[4], c[5]);
+    const float q = p.large_by_importance ? mlt_pixel_density(pixel_cdf, p.pixels, pixel) : 1.0f;
+    uint clamped = 0u;
+    mlt_splat_state(fa, fb, fs, fm, &p, pixel, cs, ct, I, mlt_importance(&p, importance, pixel), q,
+                    weight, &clamped);
+    if (clamped && weight > 0.0f) // the corrections of resolve are not counted again
+        atomic_add(stats + (size_t)batch * p.chains_per_batch * MLT_STAT_COUNT + MLT_STAT_CLAMPED,
+                   clamped);
 }
 
 __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float* importance,

@@ -160,6 +160,37 @@ TEST_CASE("PSSMLT with Russian roulette converges to path tracing without", "[ps
     CHECK(rays_chain < rays_pt);
 }
 
+TEST_CASE("the bootstrap pool's splats: unbiased where they outweigh the chains, off on request, "
+          "and they lower the batch variance",
+          "[pssmlt]") {
+    // 16 mutations per pixel beside a pool of 200 000 (lambda_B = 12 against the large steps'
+    // 0.3): the pool's uniform samples carry most of the dim parts of the image, and the balance
+    // heuristic (kernels/pssmlt.cl, mlt_splat_state) must still sum to the integral.
+    SceneDesc box = test::cornell_box();
+    RenderedImage ref = test::render_desc(box, 1024, 13, test::small_box());
+    MltOptions o = converging_options(7);
+    o.spp = 16;
+    o.bootstrap = 200000;
+    MltResult with = test::mlt_desc(box, nullptr, o, test::small_box());
+    CHECK(with.pool_splatted);
+    check_matches_reference(with, ref);
+    o.pool_splats = false;
+    MltResult without = test::mlt_desc(box, nullptr, o, test::small_box());
+    CHECK_FALSE(without.pool_splatted);
+    check_matches_reference(without, ref);
+    // The same chains and pool, so the same b-hat_k; the pool's 195 samples per pixel must show.
+    std::vector<float> mean, var_with, var_without;
+    batch_mean_and_variance(with.film_a, mean, var_with);
+    batch_mean_and_variance(without.film_a, mean, var_without);
+    double sum_with = 0, sum_without = 0;
+    for (size_t i = 0; i < var_with.size(); ++i) {
+        sum_with += var_with[i];
+        sum_without += var_without[i];
+    }
+    INFO("summed batch-means variance: pool splatted " << sum_with << ", not " << sum_without);
+    CHECK(sum_with < 0.8 * sum_without);
+}
+
 TEST_CASE("the image-mean test rejects a PSSMLT image that is off by 25 percent", "[pssmlt]") {
     // The same comparison must be able to fail: scale the estimate and expect a rejection. Its
     // power is limited by the batches' normalisations b_k; their spread (from 6 250 stratified

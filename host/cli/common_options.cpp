@@ -149,6 +149,12 @@ void add_mlt_options(CLI::App& sub, MltOptions& o) {
            "Samples that estimate the normalisation b: all (bootstrap and every large step; "
            "default) or bootstrap")
         ->check(CLI::IsMember({"all", "bootstrap"}));
+    sub.add_option_function<std::string>(
+           "--pool-splats", [&o](const std::string& v) { o.pool_splats = v == "on"; },
+           "With --large-steps mis: splat the bootstrap pool's samples too, as independent "
+           "samples beside the large steps (on, default) or use them only for b and the starts "
+           "(off)")
+        ->check(CLI::IsMember({"on", "off"}));
     sub.add_option("--plarge", o.p_large,
                    "Probability of a large step (default 0.3; the difference chain's 0.15)")
         ->check(CLI::Range(0.0, 1.0));

@@ -102,8 +102,8 @@ namespace {
 
 // The device memory of one run: chain state (counted in MltResult::state_bytes) and the films.
 struct ChainBuffers {
-    cl::Buffer importance, pixel_cdf, targets, pool_pixels, start, u_cur, u_prop, states, stats,
-        film_a, film_b, film_s, visits, moments;
+    cl::Buffer importance, pixel_cdf, targets, pool_pixels, pool_c, start, u_cur, u_prop, states,
+        stats, film_a, film_b, film_s, visits, moments;
 };
 
 // One run of the K batches of chains (ALGORITHM.md §3), in the order run_mlt calls its steps.
@@ -135,8 +135,9 @@ struct ChainRun {
     void bootstrap();
     void run();
     // The result after `splat_mutations` mutations per chain (those after the burn-in): the
-    // films and b-hat_k as they stand, a valid estimate at any launch boundary.
-    MltResult resolve(uint32_t splat_mutations);
+    // films and b-hat_k as they stand, a valid estimate at any launch boundary. `last`: no
+    // mutation follows (the pool's weight is then corrected for good, pool_splat).
+    MltResult resolve(uint32_t splat_mutations, bool last);
 
     uint32_t splatted = 0; // mutations per chain run after the burn-in
 
@@ -150,6 +151,7 @@ struct ChainRun {
     void pool_pixel_map(const std::vector<float>& pool, const std::vector<uint32_t>& pool_pixels);
     void use_pixel_cdf();
     void run_start(cl_uint init, size_t n); // mlt_start: the pool (init 0) or the starts (1)
+    void pool_splat(float weight);
     void estimate_b(const std::vector<uint32_t>& counts, MltResult& r);
     void resolve_films(const std::vector<uint32_t>& counts, MltResult& r);
     void resolve_moments(MltResult& r);
@@ -227,7 +229,8 @@ void ChainRun::fill_params() {
     // (a + 1 for a large step, §3.1). With at most 2 splats per mutation, |film| <=
     // 2 * cpb * mpc * 64 * scale, kept below 2^62.
     p.splat_bound = 64.0f;
-    double max_scale = std::ldexp(1.0, 62) / (2.0 * cpb * (double)mpc * p.splat_bound);
+    p.pool_splat = o.pool_splats && o.large_step_mis && p_large > 0 ? 1u : 0u;
+    double max_scale = std::ldexp(1.0, 62) / ((2.0 * cpb * (double)mpc + boot) * p.splat_bound);
     p.fixed_scale = (float)std::ldexp(1.0, std::min(40, (int)std::floor(std::log2(max_scale))));
     // Moments are bounded by splat_bound^2 per splat (mlt_splat_moments).
     double max_moment_scale = max_scale / p.splat_bound;
@@ -265,6 +268,7 @@ void ChainRun::allocate() {
     use_pixel_cdf();
     buf.targets = device_buffer<float>(device, (size_t)K * boot, bytes);
     buf.pool_pixels = device_buffer<uint32_t>(device, (size_t)K * boot, bytes);
+    buf.pool_c = device_buffer<float>(device, p.pool_splat ? (size_t)K * boot * 6 : 1, bytes);
     buf.start = device_buffer<uint32_t>(device, chains, state_bytes);
     buf.u_cur = device_buffer<float>(device, u_len, state_bytes);
     buf.u_prop = device_buffer<float>(device, u_len, state_bytes);
@@ -360,6 +364,8 @@ std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool,
         var_large = std::max(0.0, s / n_all - pool_mean * pool_mean);
     }
     p.lambda_b = o.large_step_mis ? (float)(p_large * all / ((double)K * boot)) : 0.0f;
+    if (p.pool_splat && p.lambda_b > 0.0f)
+        p.lambda_boot = (float)((double)boot / ((double)cpb * mpc) * pool_mean);
     return start_index;
 }
 
@@ -416,8 +422,30 @@ void ChainRun::run_start(cl_uint init, size_t n) {
         .buffer<uint32_t>(buf.start)
         .buffer<float>(buf.targets)
         .buffer<uint32_t>(buf.pool_pixels)
+        .buffer<float>(buf.pool_c)
         .buffer<float>(buf.u_cur)
         .buffer<ChainState>(buf.states)
+        .done();
+    if (mine > 0) run_kernel_1d(device, k, mine);
+}
+
+// The pool's samples into the films (mlt_pool_splat), each with weight `weight`.
+void ChainRun::pool_splat(float weight) {
+    const size_t mine = take_share((size_t)K * boot);
+    cl::Kernel k(program, "mlt_pool_splat");
+    KernelArgs(k)
+        .value(p)
+        .value<float>(weight)
+        .buffer<float>(buf.importance)
+        .buffer<uint32_t>(buf.pixel_cdf)
+        .buffer<float>(buf.targets)
+        .buffer<uint32_t>(buf.pool_pixels)
+        .buffer<float>(buf.pool_c)
+        .buffer<cl_long>(buf.film_a)
+        .buffer<cl_long>(buf.film_b)
+        .buffer<cl_long>(buf.film_s)
+        .buffer<cl_long>(buf.moments)
+        .buffer<uint32_t>(buf.stats)
         .done();
     if (mine > 0) run_kernel_1d(device, k, mine);
 }
@@ -446,6 +474,8 @@ void ChainRun::bootstrap() {
     std::vector<uint32_t> start_index = choose_starts(pool, pool_pixels);
     device.queue().enqueueWriteBuffer(buf.start, CL_TRUE, 0, chains * sizeof(uint32_t),
                                       start_index.data());
+    res.pool_splatted = p.lambda_boot > 0.0f;
+    if (res.pool_splatted) pool_splat(1.0f);
     run_start(1, chains);
     res.seconds_bootstrap = seconds_since(t0);
 }
@@ -501,7 +531,7 @@ void ChainRun::run() {
                               : fmt::format("{}/{} mutations per chain", done, all));
         if (o.on_snapshot && o.control && splatted > 0 && done < all &&
             o.control->snapshot_due()) {
-            o.on_snapshot(resolve(splatted));
+            o.on_snapshot(resolve(splatted, false));
             o.control->snapshot_written();
         }
     }
@@ -597,8 +627,16 @@ void ChainRun::resolve_moments(MltResult& r) {
     }
 }
 
-MltResult ChainRun::resolve(uint32_t splat_mutations) {
+MltResult ChainRun::resolve(uint32_t splat_mutations, bool last) {
     MltResult r = res;
+    // The pool went into the films with weight 1, right for mpc mutations per chain (lambda_boot);
+    // after fewer (a snapshot, a deadline) its weight is splat_mutations / mpc. The correction is
+    // splatted, read with the films, and for a snapshot taken out again: rint(-x) = -rint(x), so
+    // the films return to the same bits.
+    const float missing = p.lambda_boot > 0.0f && splat_mutations < mpc
+                              ? (float)(1.0 - (double)splat_mutations / mpc)
+                              : 0.0f;
+    if (missing > 0.0f) pool_splat(-missing);
     r.spp_per_batch = (double)cpb * splat_mutations / pixels;
     r.mutations = (uint64_t)chains * splat_mutations;
     // The per-chain counters, once: b-hat_k needs each batch's large-step count.
@@ -614,6 +652,7 @@ MltResult ChainRun::resolve(uint32_t splat_mutations) {
                                      r.visits.data());
     world::sum(r.visits);
     if (o.per_sample) resolve_moments(r);
+    if (missing > 0.0f && !last) pool_splat(missing);
     return r;
 }
 
@@ -626,7 +665,7 @@ MltResult run_mlt(Device& device, const cl::Program& program, const DeviceScene&
     run.allocate();
     run.bootstrap();
     run.run();
-    return run.resolve(run.splatted);
+    return run.resolve(run.splatted, true);
 }
 
 void record_chain_metadata(const MltResult& r, bool two_scenes, const std::string& prefix,
@@ -645,6 +684,7 @@ void record_chain_metadata(const MltResult& r, bool two_scenes, const std::strin
     metadata[key + "p_large"] = fmt::format("{:.4g}", r.p_large);
     metadata[key + "chains"] = std::to_string(r.chains);
     metadata[key + "large_step_pixels"] = r.large_by_importance ? "importance" : "uniform";
+    metadata[key + "pool_splats"] = r.pool_splatted ? "on" : "off";
     std::string bs;
     for (double b : r.b)
         bs += fmt::format("{}{:.6g}", bs.empty() ? "" : " ", b);

@@ -51,6 +51,11 @@ struct MltOptions {
     // independent. Both off: plain Kelemen with b_k from the pool alone (§3).
     bool large_step_mis = true;
     bool b_from_large_steps = true;
+    // With large_step_mis: the bootstrap pool's samples are splatted too, as a third technique
+    // of the same balance heuristic (uniform samples, n_b of them per batch beside the batch's
+    // M mutations: lambda_B = n_b / (|R| M) joins the large steps' lambda). The pool is traced
+    // anyway; on the bench cases it lowered ours' relMSE by 5-29 % (README, "Chains").
+    bool pool_splats = true;
     // Where large steps draw their pixel (LargeStepPixels; single-scene PSSMLT's are uniform).
     LargeStepPixels large_step_pixels = LargeStepPixels::Uniform;
     uint32_t burnin = 0; // mutations per chain run before the first splat
@@ -101,6 +106,7 @@ struct MltResult {
     double pool_ess = 0;    // the pool's effective sample size per batch (mean over batches)
     double p_large = 0;     // the large steps' probability used
     bool large_by_importance = false; // large steps drew their pixel by the importance
+    bool pool_splatted = false;       // the bootstrap pool's samples were splatted (pool_splats)
     MltStats stats;
     double seconds_bootstrap = 0, seconds_chains = 0;
     size_t state_bytes = 0; // device memory of chain state (sample vectors, states, stats)

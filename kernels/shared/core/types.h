@@ -235,7 +235,7 @@ typedef struct {
     2u // step 2: I = Q0 * importance[j], Q0 = (Y(C^h) + Y(C^f)) / 2;
        // splat C^f / Q0 into film A and C^h / Q0 into film B
 
-// Parameters of one launch of the chain kernels, 92 bytes.
+// Parameters of one launch of the chain kernels, 100 bytes.
 typedef struct {
     uint seed;
     uint target; // MLT_TARGET_*
@@ -257,7 +257,12 @@ typedef struct {
     // large steps' density in the balance heuristic of ALGORITHM.md §3.1, in units of I. 0 gives
     // plain Kelemen splats (a for the proposal, 1 - a for the current state, each C / I).
     float lambda_b;
-    uint splat;   // 0: burn-in launch, the chains move but splat nothing
+    // lambda_B * b' = (n_b / M) mean(I): the bootstrap pool's share of the uniform density when
+    // its samples are splatted as well (n_b pool samples, M splatted mutations per batch), 0 when
+    // they are not (ALGORITHM.md §3.1 with the pool as a third technique; mlt_pool_splat).
+    float lambda_boot;
+    uint pool_splat; // 1: mlt_start keeps each pool sample's C^h and C^f for mlt_pool_splat
+    uint splat;      // 0: burn-in launch, the chains move but splat nothing
     // The bootstrap's raster strata: sample i of a batch lies in tile i mod (strata_w * strata_h)
     // of a strata_w x strata_h grid over the image (mlt_stratified_raster).
     uint strata_w, strata_h;
@@ -348,7 +353,7 @@ typedef struct {
     X(Light, 80)                                                                                   \
     X(SceneInfo, 128)                                                                              \
     X(PtPass, 24)                                                                                  \
-    X(MltParams, 92)                                                                               \
+    X(MltParams, 100)                                                                              \
     X(ChainState, 64)                                                                              \
     X(NlmParams, 32)
 
