@@ -63,6 +63,22 @@ void record_step2_batches(const RerenderInput& in, const MltResult& r, const Ste
 
 namespace {
 
+// Whether step 2 has an estimate of pixel p that its blend can weigh: the chain visited it, or
+// splats reached it in at least two batches (large steps' and the bootstrap pool's, which land
+// where the chain seldom goes: on veach-mis, dim pixels beside the plates' highlights whose
+// 4096-spp H_M holds a firefly, so that CV and reuse read 10x the truth there). Two batches, so
+// that their batch variance rests on more than one batch.
+bool step2_estimates_pixel(const MltResult& r, const Step2Batches& b, size_t p) {
+    if (r.visits[p] > 0) return true;
+    int batches = 0;
+    for (size_t k = 0; k < b.f.size(); ++k) {
+        const float* f = &b.f[k][3 * p];
+        const float* d = &b.d[k][3 * p];
+        if (f[0] != 0 || f[1] != 0 || f[2] != 0 || d[0] != 0 || d[1] != 0 || d[2] != 0) ++batches;
+    }
+    return batches >= 2;
+}
+
 // The step-2 estimates of one chain result (final or a snapshot), recorded in `out`.
 Step2Result step2_result(const RerenderInput& in, const MltOptions& m, const MltResult& r,
                          const std::vector<float>& importance, RerenderOutput& out) {
@@ -77,7 +93,7 @@ Step2Result step2_result(const RerenderInput& in, const MltOptions& m, const Mlt
     out.metadata["mltedit:step2_spp"] = fmt::format("{:.4g}", per_pixel(r.mutations, out));
     s.has_samples.resize(r.visits.size());
     for (size_t p = 0; p < r.visits.size(); ++p)
-        s.has_samples[p] = r.visits[p] > 0;
+        s.has_samples[p] = step2_estimates_pixel(r, b, p);
     return s;
 }
 

@@ -47,7 +47,7 @@ class StageDeadline {
 struct Step2Result {
     std::vector<float> mean_d, mean_f; // <D>_N2 and <F>_N2, rgb
     Step2Moments moments;              // batch or per-sample (RerenderOptions::variance)
-    std::vector<uint8_t> has_samples;  // per pixel: the chain visited it
+    std::vector<uint8_t> has_samples;  // per pixel: step 2 estimates it (step2_estimates_pixel)
 };
 
 // The two-scene pair chain with Q = Q0 s, s = `importance` per pixel (ALGORITHM.md §4), at `spp`
