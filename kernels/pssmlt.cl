@@ -147,12 +147,15 @@ __kernel void mlt_start(MLT_SCENE_KERNEL_ARGS, MltParams p, uint init,
 
 // The bootstrap pool's samples splatted as independent uniform samples, after b' is fixed: weight
 // `weight` each, with the same balance-heuristic splat as the chains' (mlt_splat_state), so the
-// pool is a third technique beside the chain and its large steps (ALGORITHM.md §3.1).
-__kernel void mlt_pool_splat(MltParams p, float weight, __global const float* importance,
-                             __global const uint* pixel_cdf, __global const float* targets,
-                             __global const uint* pool_pixels, __global const float* pool_c,
-                             __global long* film_a, __global long* film_b, __global long* film_s,
-                             __global long* moments, __global uint* stats) {
+// pool is a third technique beside the chain and its large steps (ALGORITHM.md §3.1). `first`:
+// the pool's own splat (weight 1); else one of the host's weight corrections, whose clamped
+// splats were counted already.
+__kernel void mlt_pool_splat(MltParams p, float weight, uint first,
+                             __global const float* importance, __global const uint* pixel_cdf,
+                             __global const float* targets, __global const uint* pool_pixels,
+                             __global const float* pool_c, __global long* film_a,
+                             __global long* film_b, __global long* film_s, __global long* moments,
+                             __global uint* stats) {
     uint id = p.first + get_global_id(0);
     if (id >= p.last) return;
     const float I = targets[id];
@@ -172,7 +175,7 @@ __kernel void mlt_pool_splat(MltParams p, float weight, __global const float* im
     uint clamped = 0u;
     mlt_splat_state(fa, fb, fs, fm, &p, pixel, cs, ct, I, mlt_importance(&p, importance, pixel), q,
                     weight, &clamped);
-    if (clamped && weight > 0.0f) // the corrections of resolve are not counted again
+    if (clamped && first) // resolve's corrections are not counted again
         atomic_add(stats + (size_t)batch * p.chains_per_batch * MLT_STAT_COUNT + MLT_STAT_CLAMPED,
                    clamped);
 }

@@ -146,14 +146,14 @@ TEST_CASE("an image too large fails at once and says what it needs", "[cli]") {
     CHECK_THAT(r.output, Catch::Contains("the image of 99999x99999 has 9999800001 pixels; mltedit "
                                          "renders at most 715827882"));
     // 1024 batch films of 4000x4000 need 366 GiB in one buffer: more than any device allows
-    // (the total counts the bootstrap pool, 8 samples a pixel, with their pixel indices, and the
-    // pixel CDF).
+    // (the total counts the bootstrap pool, 8 samples a pixel, with their pixel indices and
+    // contributions, and the pixel CDF).
     r = test::run_mltedit("render " + kBox + " --integrator pssmlt --resolution 4000x4000 "
                           "--batches 1024 --spp 1 -o " + dir.str("x.exr"));
     INFO(r.output);
     CHECK(r.status != 0);
     CHECK_THAT(r.output, Catch::Contains("16384 Markov chains in 1024 batches on a 4000x4000 image "
-                                         "needs 733.6 GiB of device memory (366.2 GiB for the "
+                                         "needs 736.4 GiB of device memory (366.2 GiB for the "
                                          "batch films, the largest buffer)"));
     CHECK_THAT(r.output, Catch::Contains("per buffer") && Catch::Contains("in all"));
     CHECK(fs::is_empty(dir.path()));

@@ -100,6 +100,12 @@ double MltResult::b_relative_error() const {
 
 namespace {
 
+// Under a time budget, the most weight the pool can get: the chains stop at this many times the
+// mutations the budget was expected to allow (ChainRun::cap_timed_run). Far above any error of
+// that expectation (a first run's kernel compile inside the pool's time made it 30x too small),
+// so that the cap never ends a run early in practice.
+constexpr double kMaxPoolWeight = 1024.0;
+
 // The device memory of one run: chain state (counted in MltResult::state_bytes) and the films.
 struct ChainBuffers {
     cl::Buffer importance, pixel_cdf, targets, pool_pixels, pool_c, start, u_cur, u_prop, states,
@@ -140,10 +146,16 @@ struct ChainRun {
     MltResult resolve(uint32_t splat_mutations, bool last);
 
     uint32_t splatted = 0; // mutations per chain run after the burn-in
+    // Under a time budget (cap_timed_run): the mutations expected in it, all chains together,
+    // which the pool's weight lambda_B assumes (0: mpc per chain, the plan), and the most the
+    // chains may then run, kMaxPoolWeight times that.
+    double expected_mutations = 0;
+    uint64_t mutation_cap = 0; // 0: none
 
   private:
     size_t take_share(size_t n);
     void size_chains(uint32_t chains_per_batch);
+    void cap_timed_run(double pool_seconds);
     void fill_params();
     void record_chain_sizes();
     std::vector<uint32_t> choose_starts(const std::vector<float>& pool,
@@ -151,7 +163,10 @@ struct ChainRun {
     void pool_pixel_map(const std::vector<float>& pool, const std::vector<uint32_t>& pool_pixels);
     void use_pixel_cdf();
     void run_start(cl_uint init, size_t n); // mlt_start: the pool (init 0) or the starts (1)
-    void pool_splat(float weight);
+    void pool_splat(float weight, bool first);
+    double lambda_mpc() const {
+        return expected_mutations > 0 ? expected_mutations / chains : (double)mpc;
+    }
     void estimate_b(const std::vector<uint32_t>& counts, MltResult& r);
     void resolve_films(const std::vector<uint32_t>& counts, MltResult& r);
     void resolve_moments(MltResult& r);
@@ -206,6 +221,9 @@ void ChainRun::size_chains(uint32_t chains_per_batch) {
     // Under a time budget spp is a ceiling: one the streams cannot hold is lowered to theirs.
     const double planned = std::ceil(o.spp * pixels / chains);
     mpc = (uint32_t)(o.control && o.control->timed() ? std::min(planned, stream_limit) : planned);
+    // Under a time budget, the mutations the budget is expected to allow (cap_timed_run).
+    if (mutation_cap > 0)
+        mpc = std::max<uint32_t>(1, std::min<uint64_t>(mpc, mutation_cap / chains));
     if ((double)mpc * draws >= 4294967296.0)
         throw std::invalid_argument(fmt::format(
             "{} mutations per chain exceed one chain's random stream: use more --chains", mpc));
@@ -230,7 +248,11 @@ void ChainRun::fill_params() {
     // 2 * cpb * mpc * 64 * scale, kept below 2^62.
     p.splat_bound = 64.0f;
     p.pool_splat = o.pool_splats && o.large_step_mis && p_large > 0 ? 1u : 0u;
-    double max_scale = std::ldexp(1.0, 62) / ((2.0 * cpb * (double)mpc + boot) * p.splat_bound);
+    // The pool adds boot splats of weight at most 1, or mpc / lambda_mpc() <= kMaxPoolWeight under
+    // a time budget.
+    const double pool_weight = expected_mutations > 0 ? (double)mpc / lambda_mpc() : 1.0;
+    double max_scale =
+        std::ldexp(1.0, 62) / ((2.0 * cpb * (double)mpc + pool_weight * boot) * p.splat_bound);
     p.fixed_scale = (float)std::ldexp(1.0, std::min(40, (int)std::floor(std::log2(max_scale))));
     // Moments are bounded by splat_bound^2 per splat (mlt_splat_moments).
     double max_moment_scale = max_scale / p.splat_bound;
@@ -256,6 +278,8 @@ void ChainRun::allocate() {
          {"the primary samples", 2 * u_len * sizeof(float)},
          {"the chain states", (size_t)chains * sizeof(ChainState)},
          {"the bootstrap pool", (size_t)K * boot * (sizeof(float) + sizeof(uint32_t))},
+         {"the pool's contributions (--pool-splats on)",
+          p.pool_splat ? (size_t)K * boot * 6 * sizeof(float) : 0},
          {"the importance, its pixel CDF and visits",
           pixels * (sizeof(float) + 2 * sizeof(uint32_t))}},
         "a smaller --resolution, fewer --batches (each has its films)");
@@ -365,7 +389,7 @@ std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool,
     }
     p.lambda_b = o.large_step_mis ? (float)(p_large * all / ((double)K * boot)) : 0.0f;
     if (p.pool_splat && p.lambda_b > 0.0f)
-        p.lambda_boot = (float)((double)boot / ((double)cpb * mpc) * pool_mean);
+        p.lambda_boot = (float)((double)boot / ((double)cpb * lambda_mpc()) * pool_mean);
     return start_index;
 }
 
@@ -429,13 +453,35 @@ void ChainRun::run_start(cl_uint init, size_t n) {
     if (mine > 0) run_kernel_1d(device, k, mine);
 }
 
-// The pool's samples into the films (mlt_pool_splat), each with weight `weight`.
-void ChainRun::pool_splat(float weight) {
+// Under a time budget the spp is a ceiling (65 536 per pixel without --spp) that the chains never
+// reach, and the pool's weight in the balance heuristic, lambda_B = n_b / (|R| M), would use it:
+// the pool would count for almost nothing. So lambda_B assumes the mutations the budget is
+// expected to allow, from the pool's own rate (a pool sample is traced as a mutation is; a small
+// pool's launch overhead makes this an underestimate). Whatever the chains then run, resolve
+// gives the pool the weight m / expected, which keeps the estimate unbiased (a wrong expectation
+// only makes the weights less than optimal); the chains stop at kMaxPoolWeight times the
+// expectation, so that weight and the films' fixed-point range stay bounded. Single process only
+// (MPI refuses clocks).
+void ChainRun::cap_timed_run(double pool_seconds) {
+    if (!(o.control && o.control->timed()) || !p.pool_splat || !(pool_seconds > 0)) return;
+    const double rate = (double)K * boot / pool_seconds;
+    const double expected = rate * std::max(0.0, o.control->seconds_left());
+    expected_mutations = std::clamp(expected, (double)chains, (double)mpc * chains);
+    mutation_cap = (uint64_t)std::min(1e18, std::ceil(kMaxPoolWeight * expected_mutations));
+    size_chains(cpb);
+    fill_params();
+    record_chain_sizes();
+}
+
+// The pool's samples into the films (mlt_pool_splat), each with weight `weight`; clamped splats
+// are counted on the `first` splat only.
+void ChainRun::pool_splat(float weight, bool first) {
     const size_t mine = take_share((size_t)K * boot);
     cl::Kernel k(program, "mlt_pool_splat");
     KernelArgs(k)
         .value(p)
         .value<float>(weight)
+        .value<cl_uint>(first ? 1u : 0u)
         .buffer<float>(buf.importance)
         .buffer<uint32_t>(buf.pixel_cdf)
         .buffer<float>(buf.targets)
@@ -471,11 +517,12 @@ void ChainRun::bootstrap() {
         world::gather_shares(pool_pixels.data(), pool.size(), sizeof(uint32_t));
     }
     if (pool_map) pool_pixel_map(pool, pool_pixels);
+    cap_timed_run(seconds_since(t0));
     std::vector<uint32_t> start_index = choose_starts(pool, pool_pixels);
     device.queue().enqueueWriteBuffer(buf.start, CL_TRUE, 0, chains * sizeof(uint32_t),
                                       start_index.data());
     res.pool_splatted = p.lambda_boot > 0.0f;
-    if (res.pool_splatted) pool_splat(1.0f);
+    if (res.pool_splatted) pool_splat(1.0f, true);
     run_start(1, chains);
     res.seconds_bootstrap = seconds_since(t0);
 }
@@ -629,14 +676,13 @@ void ChainRun::resolve_moments(MltResult& r) {
 
 MltResult ChainRun::resolve(uint32_t splat_mutations, bool last) {
     MltResult r = res;
-    // The pool went into the films with weight 1, right for mpc mutations per chain (lambda_boot);
-    // after fewer (a snapshot, a deadline) its weight is splat_mutations / mpc. The correction is
-    // splatted, read with the films, and for a snapshot taken out again: rint(-x) = -rint(x), so
-    // the films return to the same bits.
-    const float missing = p.lambda_boot > 0.0f && splat_mutations < mpc
-                              ? (float)(1.0 - (double)splat_mutations / mpc)
-                              : 0.0f;
-    if (missing > 0.0f) pool_splat(-missing);
+    // The pool went into the films with weight 1, right for lambda_mpc() mutations per chain
+    // (lambda_boot); after m of them its weight is m / lambda_mpc() (a snapshot, a deadline, a
+    // timed run's estimate). The correction is splatted, read with the films, and for a snapshot
+    // taken out again: rint(-x) = -rint(x), so the films return to the same bits.
+    const float correction =
+        p.lambda_boot > 0.0f ? (float)((double)splat_mutations / lambda_mpc() - 1.0) : 0.0f;
+    if (correction != 0.0f) pool_splat(correction, false);
     r.spp_per_batch = (double)cpb * splat_mutations / pixels;
     r.mutations = (uint64_t)chains * splat_mutations;
     // The per-chain counters, once: b-hat_k needs each batch's large-step count.
@@ -652,7 +698,7 @@ MltResult ChainRun::resolve(uint32_t splat_mutations, bool last) {
                                      r.visits.data());
     world::sum(r.visits);
     if (o.per_sample) resolve_moments(r);
-    if (missing > 0.0f && !last) pool_splat(missing);
+    if (correction != 0.0f && !last) pool_splat(-correction, false);
     return r;
 }
 
