@@ -54,7 +54,7 @@ struct MltOptions {
     // With large_step_mis: the bootstrap pool's samples are splatted too, as a third technique
     // of the same balance heuristic (uniform samples, n_b of them per batch beside the batch's
     // M mutations: lambda_B = n_b / (|R| M) joins the large steps' lambda). The pool is traced
-    // anyway; on the bench cases it lowered ours' relMSE by 5-29 % (README, "Chains").
+    // anyway; on the bench cases it lowered ours' relMSE by 6 - 30 % (README, "Chains").
     bool pool_splats = true;
     // Where large steps draw their pixel (LargeStepPixels; single-scene PSSMLT's are uniform).
     LargeStepPixels large_step_pixels = LargeStepPixels::Uniform;
