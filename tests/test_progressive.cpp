@@ -191,7 +191,11 @@ TEST_CASE("a rerender's snapshots are valid: step 1's CV alone, then the three e
     HostScene host = prepare_scene(s, &t, test::small_box());
     DeviceScene dscene = upload_scene(test::test_device(), host);
     RerenderOptions o;
-    o.n1 = o.n2 = 128;
+    // Step 2 long enough for two snapshots: a snapshot waits four times the last one's cost
+    // (SamplingControl::snapshot_written), here about 70 ms, and at 128 spp step 2 took about
+    // 90 ms, so its second snapshot came after the end in one run of four.
+    o.n1 = 128;
+    o.n2 = 512;
     o.seed = 9;
     o.quiet = true;
     o.mlt.batches = 16;
@@ -203,13 +207,17 @@ TEST_CASE("a rerender's snapshots are valid: step 1's CV alone, then the three e
     SamplingControl control(0, 0.02);
     o.control = &control;
     std::optional<RerenderOutput> in_step1, in_step2;
+    std::string step2_snapshots; // their spp, for the message
     o.on_snapshot = [&](const RerenderOutput& r) {
-        if (r.reuse_batches.empty())
+        if (r.reuse_batches.empty()) {
             in_step1 = r;
-        else if (std::stod(r.metadata.at("mltedit:step2_spp")) >= 32)
-            in_step2 = r;
+            return;
+        }
+        step2_snapshots += " " + r.metadata.at("mltedit:step2_spp");
+        if (std::stod(r.metadata.at("mltedit:step2_spp")) >= 32) in_step2 = r;
     };
     RerenderOutput final_out = rerender(test::test_device(), test::test_program(), dscene, src, o);
+    INFO("step-2 snapshots at spp:" << step2_snapshots);
     REQUIRE(in_step1);
     REQUIRE(in_step2);
     std::vector<float> var_with_h(ref.variance.size());
