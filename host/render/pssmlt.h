@@ -60,8 +60,8 @@ struct MltOptions {
     LargeStepPixels large_step_pixels = LargeStepPixels::Uniform;
     uint32_t burnin = 0; // mutations per chain run before the first splat
     // Russian roulette in the chains (path_sampler.h): the states then carry max_depth more
-    // dimensions, one per bounce. Off by default (--rr auto): at the chains' depths it costs
-    // the mutation of those dimensions for little saving (README, "Russian roulette").
+    // dimensions, one per bounce. Off by default (--rr auto): it saves a fifth of the time but
+    // lost per unit time on the glass box's caustic (README, "Russian roulette").
     bool russian_roulette = false;
     uint32_t seed = 0;
     bool quiet = false;
