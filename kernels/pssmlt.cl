@@ -145,6 +145,25 @@ __kernel void mlt_start(MLT_SCENE_KERNEL_ARGS, MltParams p, uint init,
     states[id] = st;
 }
 
+// Batch `batch`'s films: A, B (the pair target's second), S (with large-step weights) and the
+// per-sample moments, each at its batch's offset or at the (unused) start of a 1-entry buffer.
+typedef struct {
+    __global long *a, *b, *s, *m;
+} BatchFilms;
+
+MLT_FN BatchFilms mlt_batch_films(const MltParams* p, uint batch, __global long* film_a,
+                                  __global long* film_b, __global long* film_s,
+                                  __global long* moments) {
+    const size_t offset = (size_t)batch * p->pixels * 3u;
+    const int pair = p->target == MLT_TARGET_PAIR;
+    BatchFilms f;
+    f.a = film_a + offset;
+    f.b = film_b + (pair ? offset : 0u);
+    f.s = film_s + (p->lambda_b > 0.0f ? offset * (pair ? 2u : 1u) : 0u);
+    f.m = moments + (p->per_sample ? (size_t)batch * p->pixels * MLT_MOMENTS_PER_PIXEL : 0u);
+    return f;
+}
+
 // The bootstrap pool's samples splatted as independent uniform samples, after b' is fixed: weight
 // `weight` each, with the same balance-heuristic splat as the chains' (mlt_splat_state), so the
 // pool is a third technique beside the chain and its large steps (ALGORITHM.md §3.1). `first`:
@@ -161,20 +180,14 @@ __kernel void mlt_pool_splat(MltParams p, float weight, uint first,
     const float I = targets[id];
     if (!(I > 0.0f)) return;
     uint batch = id / p.bootstrap_per_batch;
-    size_t film_offset = (size_t)batch * p.pixels * 3u;
-    const int pair = p.target == MLT_TARGET_PAIR;
-    __global long* fa = film_a + film_offset;
-    __global long* fb = film_b + (pair ? film_offset : 0u);
-    __global long* fs = film_s + film_offset * (pair ? 2u : 1u);
-    __global long* fm =
-        moments + (p.per_sample ? (size_t)batch * p.pixels * MLT_MOMENTS_PER_PIXEL : 0u);
+    const BatchFilms f = mlt_batch_films(&p, batch, film_a, film_b, film_s, moments);
     const uint pixel = pool_pixels[id];
     __global const float* c = pool_c + (size_t)id * 6u;
     const float3 cs = (float3)(c[0], c[1], c[2]), ct = (float3)(c[3], c[4], c[5]);
     const float q = p.large_by_importance ? mlt_pixel_density(pixel_cdf, p.pixels, pixel) : 1.0f;
     uint clamped = 0u;
-    mlt_splat_state(fa, fb, fs, fm, &p, pixel, cs, ct, I, mlt_importance(&p, importance, pixel), q,
-                    weight, &clamped);
+    mlt_splat_state(f.a, f.b, f.s, f.m, &p, pixel, cs, ct, I, mlt_importance(&p, importance, pixel),
+                    q, weight, &clamped);
     if (clamped && first) // resolve's corrections are not counted again
         atomic_add(stats + (size_t)batch * p.chains_per_batch * MLT_STAT_COUNT + MLT_STAT_CLAMPED,
                    clamped);
@@ -189,13 +202,7 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
     if (c >= p.last) return;
     SceneView sc = MLT_SCENE_VIEW();
     uint batch = c / p.chains_per_batch;
-    size_t film_offset = (size_t)batch * p.pixels * 3u;
-    __global long* fa = film_a + film_offset;
-    __global long* fb = film_b + (p.target == MLT_TARGET_PAIR ? film_offset : 0u);
-    __global long* fs =
-        film_s + (p.lambda_b > 0.0f ? film_offset * (p.target == MLT_TARGET_PAIR ? 2u : 1u) : 0u);
-    __global long* fm =
-        moments + (p.per_sample ? (size_t)batch * p.pixels * MLT_MOMENTS_PER_PIXEL : 0u);
+    const BatchFilms f = mlt_batch_films(&p, batch, film_a, film_b, film_s, moments);
     __global float* uc = u_cur + (size_t)c * p.dims;
     __global float* up = u_prop + (size_t)c * p.dims;
     ChainState st = states[c];
@@ -267,11 +274,11 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
             // Expected-value splats of both states (ALGORITHM.md §3); under §3.1 a large step's
             // proposal also counts as an independent sample: weight a + 1.
             float wy = a + (large && p.lambda_b > 0.0f ? 1.0f : 0.0f);
-            mlt_splat_state(fa, fb, fs, fm, &p, pixel, pr.c[0], pr.c[1], I, imp, q_y, wy,
+            mlt_splat_state(f.a, f.b, f.s, f.m, &p, pixel, pr.c[0], pr.c[1], I, imp, q_y, wy,
                             &count[MLT_STAT_CLAMPED]);
             float3 cs = (float3)(st.c_s[0], st.c_s[1], st.c_s[2]);
             float3 ct = (float3)(st.c_t[0], st.c_t[1], st.c_t[2]);
-            mlt_splat_state(fa, fb, fs, fm, &p, st.pixel, cs, ct, st.target,
+            mlt_splat_state(f.a, f.b, f.s, f.m, &p, st.pixel, cs, ct, st.target,
                             mlt_importance(&p, importance, st.pixel), q_x, 1.0f - a,
                             &count[MLT_STAT_CLAMPED]);
         }

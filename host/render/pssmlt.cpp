@@ -102,8 +102,8 @@ namespace {
 
 // Under a time budget, the most weight the pool can get: the chains stop at this many times the
 // mutations the budget was expected to allow (ChainRun::cap_timed_run). Far above any error of
-// that expectation (a first run's kernel compile inside the pool's time made it 30x too small),
-// so that the cap never ends a run early in practice.
+// that expectation, so that the cap never ends a run early in practice: with a cap of 8x, a first
+// run whose kernel compile fell inside the pool's time stopped step 1 at 1 spp of a 3-s budget.
 constexpr double kMaxPoolWeight = 1024.0;
 
 // The device memory of one run: chain state (counted in MltResult::state_bytes) and the films.
@@ -155,6 +155,7 @@ struct ChainRun {
   private:
     size_t take_share(size_t n);
     void size_chains(uint32_t chains_per_batch);
+    void resize_chains(uint32_t chains_per_batch); // after the plan: sizes, params, result
     void cap_timed_run(double pool_seconds);
     void fill_params();
     void record_chain_sizes();
@@ -227,6 +228,15 @@ void ChainRun::size_chains(uint32_t chains_per_batch) {
     if ((double)mpc * draws >= 4294967296.0)
         throw std::invalid_argument(fmt::format(
             "{} mutations per chain exceed one chain's random stream: use more --chains", mpc));
+}
+
+// A new size once the plan is made (the pool's ESS, a time budget's expectation): the sizes, the
+// kernels' parameters that follow from them, and the sizes the result reports. The buffers were
+// sized for the plan, which is at least as large.
+void ChainRun::resize_chains(uint32_t chains_per_batch) {
+    size_chains(chains_per_batch);
+    fill_params();
+    record_chain_sizes();
 }
 
 // The kernels' parameters, with the fixed-point scales the sizes allow.
@@ -356,9 +366,7 @@ std::vector<uint32_t> ChainRun::choose_starts(const std::vector<float>& pool,
     // The difference chain's count from the pool's ESS (chains_per_batch_by_pool_ess), before
     // any chain runs: the buffers were sized for the plan, which is at least as many.
     if (o.chains <= 0 && o.target == MLT_TARGET_DIFFERENCE) {
-        size_chains(chains_per_batch_by_pool_ess(cpb, ess));
-        fill_params();
-        record_chain_sizes();
+        resize_chains(chains_per_batch_by_pool_ess(cpb, ess));
     }
     // Systematic draws along the tiles' Morton order (start_states.h), one offset per batch: the
     // batches stay independent, and each sample's expected number of chains is that of
@@ -468,9 +476,7 @@ void ChainRun::cap_timed_run(double pool_seconds) {
     const double expected = rate * std::max(0.0, o.control->seconds_left());
     expected_mutations = std::clamp(expected, (double)chains, (double)mpc * chains);
     mutation_cap = (uint64_t)std::min(1e18, std::ceil(kMaxPoolWeight * expected_mutations));
-    size_chains(cpb);
-    fill_params();
-    record_chain_sizes();
+    resize_chains(cpb);
 }
 
 // The pool's samples into the films (mlt_pool_splat), each with weight `weight`; clamped splats
