@@ -76,14 +76,14 @@ MLT_FN void mlt_splat_state(__global long* film_a, __global long* film_b, __glob
         x = c_t / q0;
         y = c_s / q0;
     }
-    x *= m;
-    y *= m;
-    mlt_splat3(film_a, pixel, x, w, p, clamped);
-    if (pair) mlt_splat3(film_b, pixel, y, w, p, clamped);
+    x = mlt_clamp3(x * m, p->splat_bound, clamped);
+    y = mlt_clamp3(y * m, p->splat_bound, clamped);
+    mlt_splat3(film_a, pixel, x, w, p);
+    if (pair) mlt_splat3(film_b, pixel, y, w, p);
     if (p->lambda_b > 0.0f) {
         __global long* s = film_s + (size_t)pixel * (pair ? 6u : 3u);
-        mlt_splat3(s, 0u, x * m, w, p, clamped);
-        if (pair) mlt_splat3(s + 3, 0u, y * m, w, p, clamped);
+        mlt_splat3(s, 0u, x * m, w, p);
+        if (pair) mlt_splat3(s + 3, 0u, y * m, w, p);
     }
     if (p->per_sample) mlt_splat_moments(moments, pixel, x, y, w, p);
 }

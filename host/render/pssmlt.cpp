@@ -253,10 +253,10 @@ void ChainRun::fill_params() {
     p.s1 = o.s1;
     p.s2 = o.s2;
     p.splat = 1;
-    // Splat components are bounded by 2 / 0.0722 < 32 (mlt_chain.h), times a weight of at most 2
-    // (a + 1 for a large step, §3.1). With at most 2 splats per mutation, |film| <=
-    // 2 * cpb * mpc * 64 * scale, kept below 2^62.
-    p.splat_bound = 64.0f;
+    // Splat components per unit weight are bounded by 2 / 0.0722 < 32 (mlt_chain.h, clamped
+    // there), and the weights of one mutation's splats sum to at most 2 (a + 1 for a large step,
+    // §3.1). So |film| <= (2 * cpb * mpc + pool weight * boot) * 32 * scale, kept below 2^62.
+    p.splat_bound = 32.0f;
     p.pool_splat = o.pool_splats && o.large_step_mis && p_large > 0 ? 1u : 0u;
     // The pool adds boot splats of weight at most 1, or mpc / lambda_mpc() <= kMaxPoolWeight under
     // a time budget.
@@ -264,7 +264,7 @@ void ChainRun::fill_params() {
     double max_scale =
         std::ldexp(1.0, 62) / ((2.0 * cpb * (double)mpc + pool_weight * boot) * p.splat_bound);
     p.fixed_scale = (float)std::ldexp(1.0, std::min(40, (int)std::floor(std::log2(max_scale))));
-    // Moments are bounded by splat_bound^2 per splat (mlt_splat_moments).
+    // Moments are bounded by splat_bound^2 per unit weight (mlt_splat_moments).
     double max_moment_scale = max_scale / p.splat_bound;
     p.per_sample = o.per_sample ? 1u : 0u;
     p.moment_scale =

@@ -248,11 +248,11 @@ typedef struct {
     uint pixels;        // width * height (film stride per batch)
     float p_large;      // probability of a large step (ALGORITHM.md §3; default 0.3)
     float p_flip;       // two-scene small steps: probability of flipping r (default 0.1)
-    float s1, s2;       // Kelemen's small-step range: 1/1024 and 1/64
+    float s1, s2;       // Kelemen's small-step range (default 1/512 and 1/32, mlt_chain.h)
     float fixed_scale;  // splat -> 64-bit fixed point: round(value * fixed_scale)
-    float splat_bound;  // |splat component| above this is clamped and counted
+    float splat_bound;  // |splat component| per unit weight above this is clamped, counted
     uint per_sample;    // 1: also accumulate the moments film (--variance per-sample)
-    float moment_scale; // moments -> 64-bit fixed point (bounded by splat_bound^2)
+    float moment_scale; // moments -> 64-bit fixed point (splat_bound^2 per unit weight)
     // lambda * b' = p_large * mean(I) of the pooled bootstrap, fixed before the chains run: the
     // large steps' density in the balance heuristic of ALGORITHM.md §3.1, in units of I. 0 gives
     // plain Kelemen splats (a for the proposal, 1 - a for the current state, each C / I).
@@ -306,7 +306,7 @@ typedef struct {
     X(SMALL_ACCEPTED) /* of which accepted */                                                      \
     X(FLIP_PROPOSED)  /* small steps that also flip r (two scenes) */                              \
     X(FLIP_ACCEPTED)  /* of which accepted */                                                      \
-    X(CLAMPED)        /* splats that hit MltParams.splat_bound */                                  \
+    X(CLAMPED)        /* splat components clamped to MltParams.splat_bound */                      \
     X(NONFINITE)      /* non-finite contributions, treated as zero */                              \
     X(RAYS)           /* rays cast by the proposals (closest hit and shadow), for throughput */
 

@@ -13,8 +13,8 @@
 // m = 1 for plain Kelemen). Because I is a luminance of the splatted quantity, every component of
 // C / I is bounded (by 1 / 0.0722 for I = Y(c), and twice that for the pair target); with the
 // weights of one step summing to at most 2, a fixed point accumulator with a scale chosen by the
-// host from the number of splats cannot overflow; anything beyond MltParams.splat_bound is
-// clamped and counted all the same.
+// host from the total weight cannot overflow; any component beyond MltParams.splat_bound per unit
+// weight is clamped and counted all the same.
 #ifndef MLTEDIT_MLT_CHAIN_H
 #define MLTEDIT_MLT_CHAIN_H
 
@@ -103,13 +103,15 @@ MLT_FN int finite3(float3 v) {
     return isfinite(v.x) && isfinite(v.y) && isfinite(v.z);
 }
 
-// Rounds v * scale to the nearest integer, clamping |v| to `bound` first (counted in *clamped).
-MLT_FN long mlt_fixed(float v, float scale, float bound, uint* clamped) {
-    if (fabs(v) > bound) {
-        ++*clamped;
-        v = v > 0.0f ? bound : -bound;
-    }
-    return (long)rint(v * scale);
+// Clamps every component of a splat's value per unit weight to +-bound, counting each one
+// clamped in *clamped. Finite values never need it (the bounds above); it keeps the fixed-point
+// films from overflowing whatever a path returned. Per unit weight, not per splat: a pool splat's
+// weight correction can be far above 1 under a time budget (mlt_pool_splat), and clamping its
+// product would bias it.
+MLT_FN float3 mlt_clamp3(float3 v, float bound, uint* clamped) {
+    *clamped += (uint)(fabs(v.x) > bound) + (uint)(fabs(v.y) > bound) + (uint)(fabs(v.z) > bound);
+    const float3 b = make_float3(bound, bound, bound);
+    return fmin(fmax(v, -b), b);
 }
 
 #ifdef __OPENCL_C_VERSION__
@@ -179,24 +181,22 @@ MLT_FN void mlt_mutate_all(__global const float* uc, __global float* up, uint di
     r->counter = base + dims;
 }
 
-// Adds w * v to pixel `pixel` of a 3-channel fixed-point film.
-MLT_FN void mlt_splat3(__global long* film, uint pixel, float3 v, float w, const MltParams* p,
-                       uint* clamped) {
+// Adds w * v to pixel `pixel` of a 3-channel fixed-point film, rounded to the nearest integer.
+MLT_FN void mlt_splat3(__global long* film, uint pixel, float3 v, float w, const MltParams* p) {
     __global long* f = film + (size_t)pixel * 3u;
-    mlt_atomic_add64(f + 0, mlt_fixed(v.x * w, p->fixed_scale, p->splat_bound, clamped));
-    mlt_atomic_add64(f + 1, mlt_fixed(v.y * w, p->fixed_scale, p->splat_bound, clamped));
-    mlt_atomic_add64(f + 2, mlt_fixed(v.z * w, p->fixed_scale, p->splat_bound, clamped));
+    const float s = p->fixed_scale;
+    mlt_atomic_add64(f + 0, (long)rint(v.x * w * s));
+    mlt_atomic_add64(f + 1, (long)rint(v.y * w * s));
+    mlt_atomic_add64(f + 2, (long)rint(v.z * w * s));
 }
 
 // Adds the second moments of one splat (film-A value x, film-B value y, weight w) to the moments
-// film: [w, w x^2, w y^2, w x y] per pixel (MLT_MOMENTS_PER_PIXEL longs). Values are clamped as
-// the splats are, so every term is bounded by splat_bound^2.
+// film: [w, w x^2, w y^2, w x y] per pixel (MLT_MOMENTS_PER_PIXEL longs). x and y come clamped
+// (mlt_clamp3), so every term is bounded by |w| splat_bound^2.
 MLT_FN void mlt_splat_moments(__global long* film, uint pixel, float3 x, float3 y, float w,
                               const MltParams* p) {
     __global long* f = film + (size_t)pixel * MLT_MOMENTS_PER_PIXEL;
-    const float b = p->splat_bound, s = p->moment_scale;
-    x = fmin(fmax(x, (float3)(-b)), (float3)(b));
-    y = fmin(fmax(y, (float3)(-b)), (float3)(b));
+    const float s = p->moment_scale;
     float3 xx = x * x * w, yy = y * y * w, xy = x * y * w;
     mlt_atomic_add64(f + 0, (long)rint(w * s));
     mlt_atomic_add64(f + 1, (long)rint(xx.x * s));
