@@ -55,7 +55,7 @@ void add_rerender_options(CLI::App& sub, RerenderCli& c) {
     sub.add_option("--nlm-k", c.nlm.k, "NL-means k (0.45)")->check(finite_number(false));
     sub.add_option("--importance-noise", c.importance_noise,
                    "Ours: step 2's pixel factor adds K x the source's standard error to Y|D~| "
-                   "(default 0.25)")
+                   "(default 0: off)")
         ->check(finite_number(true));
 }
 

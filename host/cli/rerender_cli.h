@@ -21,7 +21,7 @@ struct RerenderCli {
     bool force_source = false, no_shortcut = false;
     MltOptions mlt;
     NlmOptions nlm;
-    double importance_noise = 0.25;
+    double importance_noise = 0.0; // RerenderOptions::importance_noise
 };
 
 // --edit, --source, --split, --method and the rest of rerender's own options.

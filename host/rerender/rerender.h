@@ -45,7 +45,10 @@ struct RerenderOptions {
     // Step 2's pixel factor adds this times the source's own standard error, sqrt(Y(Var<H>_M)),
     // to Y|D~| (ours only): step 2 then also samples where H_M is noisy, so that the re-render
     // estimate can stand in for it there. Any frozen positive factor keeps step 2 unbiased.
-    double importance_noise = 0.25;
+    // 0 by default: 0.25 (the default from 2026-12-16) lost once the chains splatted their pool
+    // and large steps (README "Chains", step 2's importance: 8 seeds, relMSE higher on five of
+    // the seven bench cases, by up to 9 %, and with a 512-spp source too).
+    double importance_noise = 0.0;
     // Russian roulette in rjn16's independent samples (the chains' is mlt.russian_roulette).
     bool rr_paths = true;
     // A time budget, snapshots or cancellation (host/render/sampling_control.h) for the whole
