@@ -41,7 +41,7 @@ SourceImage source_of(const SceneDesc& s, int spp, uint32_t seed) {
 
 RerenderOutput run(const SceneDesc& s, const SceneDesc& t, const SourceImage& src,
                    RerenderMethod method, uint32_t seed,
-                   LargeStepPixels large_steps = LargeStepPixels::Uniform) {
+                   LargeStepPixels large_steps = MltOptions{}.large_step_pixels) {
     HostScene host = prepare_scene(s, &t, small());
     DeviceScene dscene = upload_scene(test::test_device(), host);
     RerenderOptions o;

@@ -139,9 +139,9 @@ void add_mlt_options(CLI::App& sub, MltOptions& o) {
                                      : v == "pool"     ? LargeStepPixels::Pool
                                                        : LargeStepPixels::Uniform;
            },
-           "Where the two-scene chains' large steps land: uniform (default), pool (the "
-           "difference chain's in proportion to a block map of its bootstrap pool) or "
-           "importance (also step 2's, in proportion to its pixel factor)")
+           "Where the two-scene chains' large steps land: uniform, pool (the difference "
+           "chain's in proportion to a block map of its bootstrap pool) or importance (also "
+           "step 2's, in proportion to its pixel factor; default)")
         ->check(CLI::IsMember({"uniform", "pool", "importance"}));
     sub.add_option_function<std::string>(
            "--b-from",

@@ -25,14 +25,15 @@ namespace mltedit {
 
 // Large steps draw their pixel in proportion to an importance (an independence proposal,
 // MltParams.large_by_importance) or uniformly:
-// - Uniform (default): every chain uniformly (ALGORITHM.md §3.1 as written).
+// - Uniform: every chain uniformly (ALGORITHM.md §3.1 as written).
 // - Pool: the difference chain (MLT_TARGET_DIFFERENCE) by a block map of I from its bootstrap
-//   pool; the pair chain uniformly. Lower error on veach-mis and coffee, but with it the
-//   pipeline's fixed-seed t-test of step 2's re-render failed one block (t = -4.96 against
-//   4.86); step 2's batch means are heavy-tailed whatever the large steps (README "Chains").
-// - Importance: the difference chain so, and the pair chain by `importance` where it is not
-//   constant. On the glass box's caustic it made step 2's batch t-statistics heavier-tailed
-//   still (3 of 10 seeds past the tests' bound, against 0 of 10 uniform).
+//   pool; the pair chain uniformly.
+// - Importance (default since 2026-12-22): the difference chain so, and the pair chain by
+//   `importance` where it is not constant. Once the chains splatted their bootstrap pool it won
+//   on all seven bench cases (8 seeds: relMSE -1.6 to -9.7 %, region RMSE -2.7 to -23 %), and
+//   step 2's block t-statistics on the glass box's caustic, heavier-tailed with it before (3 of
+//   10 fresh seeds past the tests' bound against 0 uniform), read 1 of 10 against 3 of 10
+//   uniform (README "Chains").
 enum class LargeStepPixels { Uniform, Pool, Importance };
 
 struct MltOptions {
@@ -57,7 +58,7 @@ struct MltOptions {
     // anyway; on the bench cases it lowered ours' relMSE by 6 - 30 % (README, "Chains").
     bool pool_splats = true;
     // Where large steps draw their pixel (LargeStepPixels; single-scene PSSMLT's are uniform).
-    LargeStepPixels large_step_pixels = LargeStepPixels::Uniform;
+    LargeStepPixels large_step_pixels = LargeStepPixels::Importance;
     uint32_t burnin = 0; // mutations per chain run before the first splat
     // Russian roulette in the chains (path_sampler.h): the states then carry max_depth more
     // dimensions, one per bounce. Off by default (--rr auto): it saves a fifth of the time but
