@@ -34,6 +34,12 @@ MLT_FN float mlt_importance(const MltParams* p, __global const float* importance
     return p->target == MLT_TARGET_PAIR ? importance[pixel] : 1.0f;
 }
 
+// The large steps' density at `pixel` relative to uniform: q_j when they are drawn by
+// importance, else 1.
+MLT_FN float mlt_large_density(const MltParams* p, __global const uint* pixel_cdf, uint pixel) {
+    return p->large_by_importance ? mlt_pixel_density(pixel_cdf, p->pixels, pixel) : 1.0f;
+}
+
 // I of a path result, 0 (and counted) when anything is not finite.
 MLT_FN float mlt_checked_target(const MltParams* p, PathResult* pr, float imp, uint* nonfinite) {
     float I = mlt_target(p->target, pr, imp);
@@ -184,7 +190,7 @@ __kernel void mlt_pool_splat(MltParams p, float weight, uint first,
     const uint pixel = pool_pixels[id];
     __global const float* c = pool_c + (size_t)id * 6u;
     const float3 cs = (float3)(c[0], c[1], c[2]), ct = (float3)(c[3], c[4], c[5]);
-    const float q = p.large_by_importance ? mlt_pixel_density(pixel_cdf, p.pixels, pixel) : 1.0f;
+    const float q = mlt_large_density(&p, pixel_cdf, pixel);
     uint clamped = 0u;
     mlt_splat_state(f.a, f.b, f.s, f.m, &p, pixel, cs, ct, I, mlt_importance(&p, importance, pixel),
                     q, weight, &clamped);
@@ -213,6 +219,8 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
         count[k] = 0u;
     const int two_scenes = info.num_scenes == 2u;
     const float log2_ratio = log2(p.s2 / p.s1);
+    // The large steps' density at the current state's pixel, updated when the state changes.
+    float q_x = mlt_large_density(&p, pixel_cdf, st.pixel);
 
     for (uint m = 0; m < p.mutations; ++m) {
         int large = rng_next(&rng) < p.p_large;
@@ -249,13 +257,8 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
         float imp = mlt_importance(&p, importance, pixel);
         float I = mlt_checked_target(&p, &pr, imp, &count[MLT_STAT_NONFINITE]);
         count[MLT_STAT_RAYS] += pr.rays;
-        // The large steps' densities at the proposal's and the current state's pixels, relative
-        // to uniform: 1 unless they are drawn by importance.
-        float q_y = 1.0f, q_x = 1.0f;
-        if (p.large_by_importance) {
-            q_y = mlt_pixel_density(pixel_cdf, p.pixels, pixel);
-            q_x = mlt_pixel_density(pixel_cdf, p.pixels, st.pixel);
-        }
+        // The large steps' density at the proposal's pixel (q_x: at the current state's).
+        const float q_y = mlt_large_density(&p, pixel_cdf, pixel);
         // Small steps are symmetric: min(1, I' / I). A large step drawn with density q is an
         // independence proposal: min(1, I' q(x) / (I q(y))), the same when q = 1.
         const float ratio = large ? (I * q_x) / (st.target * q_y) : I / st.target;
@@ -296,6 +299,7 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
             st.c_t[0] = pr.c[1].x, st.c_t[1] = pr.c[1].y, st.c_t[2] = pr.c[1].z;
             st.pixel = pixel;
             st.scene = r;
+            q_x = q_y;
         }
         // Where the chain is after this step: the per-pixel sample count of the image.
         if (p.splat) atomic_inc(visits + st.pixel);
