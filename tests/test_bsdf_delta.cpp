@@ -133,6 +133,7 @@ TEST_CASE("smooth dielectric: Fresnel-weighted reflection and refraction") {
                     CHECK(s.eta == 0.0f);
                     CHECK(s.pdf.v == Approx(R).epsilon(1e-6));
                     CHECK(s.f.v.x * std::fabs(s.wi.z) == Approx(R).epsilon(1e-6));
+                    CHECK(bsdf_eta_scale(&m, wo, s.wi) == 1.0f); // no interface crossed
                 } else {
                     REQUIRE(s.lobe == MLT_LOBE_REFRACT);
                     CHECK(s.eta == eta);
@@ -148,12 +149,58 @@ TEST_CASE("smooth dielectric: Fresnel-weighted reflection and refraction") {
                     // Power is conserved: R + (T / etap^2) etap^2 = 1.
                     CHECK(R + s.f.v.x * std::fabs(s.wi.z) * etap * etap ==
                           Approx(1.0f).epsilon(1e-6));
+                    // Russian roulette's eta scale undoes the radiance scaling: the sample's
+                    // weight f |cos| / pdf times it is 1 from either side.
+                    CHECK(bsdf_eta_scale(&m, wo, s.wi) == Approx(etap * etap).epsilon(1e-6));
+                    CHECK(s.f.v.x * std::fabs(s.wi.z) / s.pdf.v * bsdf_eta_scale(&m, wo, s.wi) ==
+                          Approx(1.0f).epsilon(1e-5));
                 }
                 CHECK(s.f.n == 1);
                 CHECK(s.pdf.n == 1);
             }
             CHECK(std::fabs(reflected - R * grid) <= 1.0f);
         }
+    }
+}
+
+TEST_CASE("eta scale: etap^2 for refractions through dielectrics only, rough ones included") {
+    // Entering then leaving the same glass multiplies to 1, so a path's eta scale is 1 again
+    // once it is out; reflections, thin sheets (which shift the ray but keep its medium) and
+    // other materials never scale.
+    const float3 outside = spherical_direction(0.6f, 0.3f),
+                 inside = spherical_direction(-0.8f, 2.0f);
+    const Material rough = dielectric_material(1.5f, 0.3f, 0.3f);
+    CHECK(bsdf_eta_scale(&rough, outside, inside) == Approx(2.25f).epsilon(1e-6));
+    CHECK(bsdf_eta_scale(&rough, inside, outside) == Approx(1.0f / 2.25f).epsilon(1e-6));
+    CHECK(bsdf_eta_scale(&rough, outside, inside) * bsdf_eta_scale(&rough, inside, outside) ==
+          Approx(1.0f).epsilon(1e-6));
+    CHECK(bsdf_eta_scale(&rough, outside, spherical_direction(0.2f, 1.0f)) == 1.0f);
+    const Material no_interface = dielectric_material(1.0f, 0.0f, 0.0f);
+    const Material thin = thin_dielectric_material(1.5f);
+    const Material diffuse = diffuse_material(make_float3(0.5f, 0.5f, 0.5f));
+    for (const Material* m : {&no_interface, &thin, &diffuse})
+        CHECK(bsdf_eta_scale(m, outside, inside) == 1.0f);
+    // Rough transmission: the mean of f |cos| / pdf times the eta scale is the energy the
+    // interface passes, at most 1 from inside as from outside, while the raw weight from
+    // inside is about etap^2 = 2.25 times that.
+    for (float3 wo : {outside, inside}) {
+        double scaled = 0.0, raw = 0.0;
+        const int n = 64;
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) {
+                BsdfSample s;
+                if (!bsdf_sample(&rough, wo, 0.999f, make_float2((i + 0.5f) / n, (j + 0.5f) / n),
+                                 &s) ||
+                    s.wi.z * wo.z >= 0.0f)
+                    continue;
+                const double w = s.f.v.x * std::fabs(s.wi.z) / s.pdf.v;
+                raw += w / (n * n);
+                scaled += w * bsdf_eta_scale(&rough, wo, s.wi) / (n * n);
+            }
+        INFO("wo.z " << wo.z << " raw " << raw << " scaled " << scaled);
+        CHECK(scaled > 0.1);
+        CHECK(scaled <= 1.0);
+        if (wo.z < 0.0f) CHECK(raw > 1.5 * scaled);
     }
 }
 

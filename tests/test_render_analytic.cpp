@@ -233,6 +233,40 @@ AttributeEnd
     CHECK(rays_with < 0.25 * rays_without);
 }
 
+TEST_CASE("Russian roulette does not end paths inside glass for its radiance scaling",
+          "[render][furnace][rr]") {
+    // A smooth glass sphere in a black enclosure that emits L_e = 1: every path leaves the glass
+    // and sees 1 (a sphere's internal reflections stay below the critical angle, and chosen with
+    // their Fresnel probability they weigh 1), so every sample is 1 and the image has no variance.
+    // Inside the glass the throughput is 1 / eta^2 = 0.44 (bsdf_dielectric.h's radiance scaling),
+    // so roulette on the bare throughput would end 56 % of the internally reflected paths and
+    // weight the rest 2.25: variance at the sphere's rim. With the eta scale (pbrt-v4's
+    // etaScale, bsdf_eta_scale) roulette sees 1 and lets every path go on.
+    std::string scene = std::string(kFurnaceCamera) + R"(
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [ 1 1 1 ]
+  Material "diffuse" "rgb reflectance" [ 0 0 0 ]
+  ReverseOrientation
+  Shape "sphere" "float radius" [ 20 ]
+AttributeEnd
+Material "dielectric" "float eta" [ 1.5 ]
+Shape "sphere" "float radius" [ 1 ]
+)";
+    SceneOverrides ov;
+    ov.max_depth = 30;
+    RenderedImage img = test::render_text(scene, 64, 5, ov, true);
+    REQUIRE(img.nonfinite_samples == 0);
+    double worst_err = 0, worst_var = 0;
+    for (size_t i = 0; i < img.mean.size(); i += 3) {
+        worst_err = std::max(worst_err, std::fabs(img.mean[i] - 1.0));
+        worst_var = std::max(worst_var, (double)img.variance[i]);
+    }
+    INFO("largest |mean - 1| " << worst_err << ", largest variance of a pixel's mean "
+                               << worst_var);
+    CHECK(worst_err < 1e-4);
+    CHECK(worst_var < 1e-8);
+}
+
 TEST_CASE("a diffuse plane under a point light matches the closed form", "[render][analytic]") {
     // Plane y = 0 with albedo rho, point light of intensity I at height h: the radiance leaving
     // p towards the camera is L(p) = rho / pi * I * cos(theta) / d^2 = rho I h / (pi d^3).

@@ -161,4 +161,17 @@ MLT_FN int bsdf_sample(const Material* m, float3 wo, float u_lobe, float2 u_dir,
     return 1;
 }
 
+// etap^2 of a sampled direction wi that refracts through a dielectric interface (wo and wi on
+// opposite sides, etap = eta when wo is outside, 1 / eta inside), else 1. The BSDF value of such a
+// refraction carries 1 / etap^2 (radiance is not conserved across the interface, L / eta^2 is:
+// bsdf_dielectric.h), so a path's throughput inside glass is about eta^2 = 2.25 times lower
+// than the light it carries once it leaves. Russian roulette multiplies the throughput by the
+// product of these factors (pbrt-v4's etaScale), so that it does not end the paths inside a
+// dielectric, which carry caustics, for a scaling their exit undoes.
+MLT_FN float bsdf_eta_scale(const Material* m, float3 wo, float3 wi) {
+    if (m->type != MLT_MAT_DIELECTRIC || m->eta == 1.0f || !(wo.z * wi.z < 0.0f)) return 1.0f;
+    const float etap = wo.z > 0.0f ? m->eta : 1.0f / m->eta;
+    return etap * etap;
+}
+
 #endif // MLTEDIT_BSDF_H

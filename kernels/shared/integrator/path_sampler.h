@@ -10,10 +10,11 @@
 //
 // Russian roulette (pbrt-v4's rule, from the second scattering event on): the path goes on with
 // probability min(1, t), t the largest component of the throughputs of all scenes (over the
-// common scale of path_state.h, which is the throughput over its pdf with one scene), and each
-// survivor's throughputs are divided by it. One decision from a quantity both scenes share keeps S
-// and T on the same path, so every C^g_r stays unbiased and their difference too; the shared
-// denominators are untouched.
+// common scale of path_state.h, which is the throughput over its pdf with one scene) times the
+// path's eta scale (bsdf_eta_scale: the radiance scaling of the refractions so far undone, as
+// pbrt-v4's etaScale), and each survivor's throughputs are divided by it. One decision from a
+// quantity both scenes share keeps S and T on the same path, so every C^g_r stays unbiased and
+// their difference too; the shared denominators are untouched.
 //
 // Estimator. A path x_0 (camera) .. x_k (emitter) with directions w_i = x_i -> x_{i+1} has, per
 // scene r', two techniques (ALGORITHM.md §2):
@@ -139,6 +140,7 @@ MLT_FN int path_roulette(const SampleSource* src, uint rr_dim, uint ns, PathStat
     float t = 0.0f;
     for (uint s = 0; s < ns; ++s)
         t = fmax(t, max_component(st->T[s].v));
+    t *= st->eta_scale;
     if (!(t < 1.0f)) return 1;
     if (!(sample_dim(src, rr_dim) < t)) return 0;
     for (uint s = 0; s < ns; ++s)
@@ -197,6 +199,9 @@ MLT_FN PathResult trace_path(const SceneView* sc, const SampleSource* src, uint 
         if (!path_sample_bsdf(src, base, r, ns, wo, &v, &bs, f, pdf)) break;
         // Terminate only when both throughputs are zero (ALGORITHM.md §2, tracing rules).
         if (!path_extend(&st, ns, f, pdf, fabs(bs.wi.z), v.nondelta)) break;
+        // The eta scale follows the tracing scene's sampled refraction: any function of the path
+        // traced serves roulette, and this one is the same for S and T.
+        st.eta_scale *= bsdf_eta_scale(&v.mat[r], wo, bs.wi);
         if (rr_base != 0u && bounce >= 1u && !path_roulette(src, rr_base + bounce, ns, &st)) break;
         float3 wi_world = frame_to_world(frame, bs.wi);
         prev_p = sp.p;

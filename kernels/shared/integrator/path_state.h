@@ -30,6 +30,7 @@ typedef struct {
     DualF P[MLT_MAX_SCENES];        // prod pdf_s(w_i) up to the current vertex, over the scale
     DualF P_prev[MLT_MAX_SCENES];   // the same product without its last factor
     int prev_delta[MLT_MAX_SCENES]; // the previous vertex is pure delta in s (no NEE there)
+    float eta_scale; // product of bsdf_eta_scale along the traced path (Russian roulette only)
 } PathState;
 
 // Nothing gathered yet; the state at the camera vertex.
@@ -43,6 +44,7 @@ MLT_FN void path_start(PathResult* res, PathState* st) {
         st->prev_delta[s] =
             1; // the camera vertex does no NEE: directly seen lights have no nee technique
     }
+    st->eta_scale = 1.0f;
 }
 
 // Adds g[s] / denom for every scene s (ALGORITHM.md §2, C^g_r).
