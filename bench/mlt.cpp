@@ -157,8 +157,9 @@ int main(int argc, char** argv) {
     app.add_flag("--no-warmup", no_warmup, "time the first launch too");
     std::string rr = "off";
     app.add_option("--rr", rr,
-                   "Russian roulette in the chains and the PT reference alike (default off, the "
-                   "chains' default)")
+                   "Russian roulette in the chains and the PT reference alike (default off: the "
+                   "chains' per-mutation cost without it, comparable with the earlier runs in "
+                   "bench/results; mltedit's default is on)")
         ->check(CLI::IsMember({"on", "off"}));
     CLI11_PARSE(app, argc, argv);
     try {

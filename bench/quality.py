@@ -70,6 +70,8 @@ def summarise(case_result, spp):
         row = {}
         for key in ("rmse", "relmse", "region_rmse", "seconds"):
             row[key] = bl.mean_std([f.get(key) for f in figs])
+        # Each seed's figures too, in seed order: the outlier ratios (worst seed / median).
+        row["per_seed"] = {k: [f.get(k) for f in figs] for k in ("relmse", "region_rmse", "seconds")}
         stages = {}
         for f in figs:
             for k, v in f["stages"].items():

@@ -41,12 +41,12 @@ SourceImage source_of(const SceneDesc& s, int spp, uint32_t seed) {
 
 RerenderOutput run(const SceneDesc& s, const SceneDesc& t, const SourceImage& src,
                    RerenderMethod method, uint32_t seed,
-                   LargeStepPixels large_steps = MltOptions{}.large_step_pixels) {
+                   LargeStepPixels large_steps = MltOptions{}.large_step_pixels, int n = 64) {
     HostScene host = prepare_scene(s, &t, small());
     DeviceScene dscene = upload_scene(test::test_device(), host);
     RerenderOptions o;
     o.method = method;
-    o.n1 = o.n2 = 64;
+    o.n1 = o.n2 = n; // mutations per pixel of each step
     o.seed = seed;
     o.quiet = true;
     o.mlt.batches = 16;
@@ -165,7 +165,12 @@ TEST_CASE("the baselines' reuse and re-render converge to PT(T)", "[rerender]") 
     for (size_t i = 0; i < var_with_h.size(); ++i)
         var_with_h[i] = ref.variance[i] + src.variance[i];
     SECTION("rjn16-mlt: batches of the Q0 chain") {
-        RerenderOutput r = run(s, t, src, RerenderMethod::Rjn16Mlt, 41);
+        // 128 mutations per pixel: with Russian roulette in the chains (the default) the batch
+        // means of the dim top-left block are skewed at 64, and their t over 32 seeds (41 - 72)
+        // had a standard deviation of 1.46 there against t(15)'s 1.07; at 128 it is 1.04, and
+        // over all 16 blocks 1.04 with 0.8 % of |t| above 3 (t(15): 0.9 %), 2026-12-22.
+        RerenderOutput r =
+            run(s, t, src, RerenderMethod::Rjn16Mlt, 41, MltOptions{}.large_step_pixels, 128);
         for (auto [batches, var, name] :
              {std::tuple{&r.reuse_batches, &var_with_h, "reuse"},
               std::tuple{&r.rerender_batches, &ref.variance, "rerender"}}) {

@@ -55,8 +55,9 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
                    "Maximum number of scattering events (default: the scene's Integrator maxdepth)")
         ->check(whole_number(0, std::numeric_limits<int>::max()));
     sub.add_option("--rr", o.rr,
-                   "Russian roulette: auto (on for path tracing from scratch, the source image "
-                   "and rjn16; off for the Metropolis chains), on, or off")
+                   "Russian roulette: on (the default, for every integrator and method: path "
+                   "tracing, the source image, rjn16 and the Metropolis chains) or off; auto is "
+                   "accepted and means on")
         ->check(CLI::IsMember({"auto", "on", "off"}));
     sub.add_flag("-q,--quiet", o.quiet, "No progress line or summary on stderr");
     sub.add_flag("--lenient", o.lenient,
@@ -234,8 +235,8 @@ void warn_unrepresentable(const Image& image, const std::string& exr_path) {
     }
 }
 
-bool russian_roulette(const CommonOptions& o, bool chain) {
-    return o.rr == "on" || (o.rr == "auto" && !chain);
+bool russian_roulette(const CommonOptions& o) {
+    return o.rr != "off";
 }
 
 } // namespace mltedit::cli

@@ -30,7 +30,7 @@ struct CommonOptions {
     bool quiet = false;
     bool lenient = false;
     bool half = false; // write the EXR channels as 16-bit half floats
-    std::string rr = "auto"; // --rr: auto, on or off (russian_roulette)
+    std::string rr = "on";   // --rr: on or off, "auto" accepted as on (russian_roulette)
     double time_budget = 0;  // --time: seconds of sampling, 0 = none (sampling_control.h)
     double progressive = 0;  // --progressive: seconds between snapshots, 0 = none
 };
@@ -43,9 +43,10 @@ constexpr int kTimedSampleCeiling = 65536;
 // scene's pixelsamples.
 int sample_ceiling(const CommonOptions& o, int scene_spp);
 
-// Whether --rr turns Russian roulette on for the Metropolis chains (chain) or for independent-
-// sample path tracing (!chain): auto means on for path tracing, off for the chains.
-bool russian_roulette(const CommonOptions& o, bool chain);
+// Whether --rr turns Russian roulette on: everywhere unless "off". "auto" (on for path tracing,
+// off for the chains until the eta scale made roulette pay in the chains too) still parses, so
+// that scripts written for it keep working, and now means on.
+bool russian_roulette(const CommonOptions& o);
 
 void add_common_options(CLI::App& sub, CommonOptions& o);
 

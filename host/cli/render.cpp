@@ -67,7 +67,7 @@ RenderedImage render_image(const RenderCli& c, Device& device, const cl::Program
         pt.spp = spp;
         pt.seed = c.o.seed;
         pt.quiet = c.o.quiet;
-        pt.russian_roulette = russian_roulette(c.o, false);
+        pt.russian_roulette = russian_roulette(c.o);
         pt.control = control;
         pt.on_snapshot = on_snapshot;
         return render_path_traced(device, program, scene, pt);
@@ -77,7 +77,7 @@ RenderedImage render_image(const RenderCli& c, Device& device, const cl::Program
     mo.spp = spp;
     mo.seed = c.o.seed;
     mo.quiet = c.o.quiet;
-    mo.russian_roulette = russian_roulette(c.o, true);
+    mo.russian_roulette = russian_roulette(c.o);
     mo.control = control;
     // Under a time budget the pool must not eat the budget (quick_bootstrap_count).
     if (c.o.time_budget > 0 && mo.bootstrap <= 0)
@@ -92,7 +92,7 @@ void add_render_metadata(const RenderCli& c, const RenderedImage& img, const Hos
     md["mltedit:spp"] = std::to_string(img.spp);
     md["mltedit:seed"] = std::to_string(c.o.seed);
     md["mltedit:maxdepth"] = std::to_string(host.info.max_depth);
-    md["mltedit:russian_roulette"] = russian_roulette(c.o, c.integrator != "path") ? "on" : "off";
+    md["mltedit:russian_roulette"] = russian_roulette(c.o) ? "on" : "off";
     md["mltedit:device"] = device.description();
     md["mltedit:film_atomics"] = film_atomics_name(film_atomics(device)); // same bits either way
     md["mltedit:render_seconds"] = fmt::format("{:.3f}", img.seconds);

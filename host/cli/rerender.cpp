@@ -104,8 +104,8 @@ RerenderOptions rerender_options(const RerenderCli& c, const RerenderMethodInfo&
     ro.seed = c.common.seed;
     ro.quiet = c.common.quiet;
     ro.mlt = c.mlt;
-    ro.mlt.russian_roulette = russian_roulette(c.common, true);
-    ro.rr_paths = russian_roulette(c.common, false);
+    ro.mlt.russian_roulette = russian_roulette(c.common);
+    ro.rr_paths = russian_roulette(c.common);
     ro.nlm = c.nlm;
     ro.variance = c.variance == "per-sample" ? VarianceMode::PerSample : VarianceMode::Batch;
     ro.importance_noise = c.importance_noise;
@@ -118,7 +118,7 @@ SourceRequest source_request(const RerenderCli& c) {
     r.spp = c.source_spp;
     r.seed = c.common.seed;
     r.force = c.force_source;
-    r.russian_roulette = russian_roulette(c.common, false);
+    r.russian_roulette = russian_roulette(c.common);
     r.quiet = c.common.quiet;
     return r;
 }

@@ -61,9 +61,10 @@ struct MltOptions {
     LargeStepPixels large_step_pixels = LargeStepPixels::Importance;
     uint32_t burnin = 0; // mutations per chain run before the first splat
     // Russian roulette in the chains (path_sampler.h): the states then carry max_depth more
-    // dimensions, one per bounce. Off by default (--rr auto): it saves a fifth of the time but
-    // lost per unit time on the glass box's caustic (README, "Russian roulette").
-    bool russian_roulette = false;
+    // dimensions, one per bounce. On by default (--rr): with the eta scale it saves a fifth of
+    // the time on the Cornell box and lowered ours' relMSE x time on six of the seven bench
+    // cases (README, "Russian roulette").
+    bool russian_roulette = true;
     uint32_t seed = 0;
     bool quiet = false;
     // MLT_TARGET_PAIR: the pixel factor Y(|D~_j|) + eps of Q (one float per pixel); empty = 1.
