@@ -52,6 +52,7 @@ struct Property {
 
 struct Element {
     std::string name;
+    size_t line = 0; // the header line that declares it
     uint64_t count = 0;
     std::vector<Property> properties;
     uint64_t min_bytes = 0; // per element, binary: scalars and list counts
@@ -181,6 +182,7 @@ Header read_header(std::ifstream& in, uint64_t file_size, const Fail& fail) {
                 fail(fmt::format("{}: expected 'element NAME COUNT', got '{}'", at, lines[i]));
             Element e;
             e.name = words[1];
+            e.line = i + 1;
             e.count = std::stoull(words[2]);
             have_vertex = have_vertex || e.name == "vertex";
             h.elements.push_back(e);
@@ -217,6 +219,24 @@ Header read_header(std::ifstream& in, uint64_t file_size, const Fail& fail) {
     }
     if (!have_format) fail("the header has no 'format' line");
     if (!have_vertex) fail("the header declares no 'element vertex'");
+    // Items without properties have nothing to read, so the walk below cannot check the body
+    // against them, and OpenMesh's reader behind it ran out of memory on one (a 135-byte file of
+    // 7 property-less vertices, found by tests/fuzz). Vertices also need their positions.
+    for (const Element& e : h.elements) {
+        if (e.count > 0 && e.properties.empty())
+            fail(fmt::format("header line {}: element '{}' has {} items but no properties", e.line,
+                             e.name, e.count));
+        if (e.name != "vertex" || e.count == 0) continue;
+        for (const char* axis : {"x", "y", "z"}) {
+            bool found = false;
+            for (const Property& p : e.properties)
+                found = found || (p.name == axis && !p.list);
+            if (!found)
+                fail(fmt::format("header line {}: element 'vertex' has no 'property TYPE {}': "
+                                 "the loader needs positions x, y and z",
+                                 e.line, axis));
+        }
+    }
 
     // What the declared elements need at the least, against what follows the header: the
     // quick refusal of a truncated file, before the walk finds where it ends.

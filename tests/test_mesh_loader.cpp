@@ -228,6 +228,26 @@ TEST_CASE("PLY headers that do not end, or promise more than the file holds, are
                                                   "property float\nend_header\n0\n"),
                             30),
                Catch::Contains("header line 4: expected 'property TYPE NAME'"));
+    // Found by tests/fuzz: vertices without properties, then bytes OpenMesh's reader ran out of
+    // memory on (2 GiB in a few seconds). Items with nothing to read, and vertices without
+    // positions, are refused by the header check.
+    const std::string bare = std::string("ply\nformat ascii 1.0\nelement vertex 7\nend_header\n"
+                                         "0 0 0\xff\xff\xff\x15\xff\xff\xff\x17 1 0\x01\x00\x00"
+                                         "\x09\n0 1 (\n4 0 1 2 3\n",
+                                         87);
+    CHECK_THAT(error_within(dir.write("bare.ply", bare), 30),
+               Catch::Contains("header line 3: element 'vertex' has 7 items but no properties"));
+    CHECK_THAT(error_within(dir.write("bare-extra.ply",
+                                      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float "
+                                      "x\nproperty float y\nproperty float z\nelement extra "
+                                      "2\nend_header\n0 0 0\n"),
+                            30),
+               Catch::Contains("header line 7: element 'extra' has 2 items but no properties"));
+    CHECK_THAT(error_within(dir.write("noz.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"
+                                                 "property float x\nproperty float y\n"
+                                                 "end_header\n0 0\n"),
+                            30),
+               Catch::Contains("header line 3: element 'vertex' has no 'property TYPE z'"));
 }
 
 TEST_CASE("PLY bodies: list counts and values are checked before OpenMesh reads them",
@@ -267,10 +287,12 @@ TEST_CASE("PLY bodies: list counts and values are checked before OpenMesh reads 
                                "bytes are left"));
     // Within the header's estimate (two bytes a value), but a value short.
     CHECK_THAT(error_within(dir.write("cutascii.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"
-                                                      "property float x\nend_header\n1 2" +
+                                                      "property float x\nproperty float y\n"
+                                                      "property float z\nend_header\n"
+                                                      "1 2 3 4 5 6 7 8" +
                                                           std::string(10, ' ')),
                             30),
-               Catch::Contains("the file ends in vertex 2 of 3 (property 'x'): it is truncated"));
+               Catch::Contains("the file ends in vertex 2 of 3 (property 'z'): it is truncated"));
 
     // Binary: an int count, negative, or larger than the file.
     auto int_count_ply = [](int count) {
