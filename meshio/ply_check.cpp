@@ -162,7 +162,18 @@ Header read_header(std::ifstream& in, uint64_t file_size, const Fail& fail) {
         std::vector<std::string> words;
         for (std::string w; ls >> w;)
             words.push_back(w);
-        if (words.empty() || words[0] == "comment" || words[0] == "obj_info") continue;
+        if (words.empty() || words[0] == "comment") continue;
+        if (words[0] == "obj_info") {
+            // OpenMesh's reader does not skip an obj_info line: it reads on word by word, takes
+            // an 'element' there for a declaration, and ran out of memory on one (found by
+            // tests/fuzz). A 'comment' word ends that, as a comment line does.
+            for (size_t w = 1; w < words.size() && words[w] != "comment"; ++w)
+                if (words[w] == "element")
+                    fail(fmt::format("{}: an 'obj_info' line with the word 'element' (the mesh "
+                                     "reader would take it for a declaration): '{}'",
+                                     at, lines[i]));
+            continue;
+        }
         const std::string& key = words[0];
         if (key == "format") {
             if (have_format) fail(fmt::format("{}: a second 'format' line", at));

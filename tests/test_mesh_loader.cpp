@@ -248,6 +248,15 @@ TEST_CASE("PLY headers that do not end, or promise more than the file holds, are
                                                  "end_header\n0 0\n"),
                             30),
                Catch::Contains("header line 3: element 'vertex' has no 'property TYPE z'"));
+    // Found by tests/fuzz: OpenMesh reads on through an obj_info line and took an 'element' in
+    // it for a declaration (3 GiB in 20 s on this file). Other obj_info lines still load.
+    std::string obj_info = ascii_ply();
+    obj_info.insert(obj_info.find("element vertex"), "obj_info fty list uchar element x_int v\n");
+    CHECK_THAT(error_within(dir.write("objinfo.ply", obj_info), 30),
+               Catch::Contains("header line 4: an 'obj_info' line with the word 'element'"));
+    std::string fine = ascii_ply();
+    fine.insert(fine.find("element vertex"), "obj_info scanner 3 comment element 9\n");
+    CHECK(load_mesh_file(dir.write("objinfo-ok.ply", fine), kWhere).indices.size() == 9);
 }
 
 TEST_CASE("PLY bodies: list counts and values are checked before OpenMesh reads them",
