@@ -256,8 +256,7 @@ Header read_header(std::ifstream& in, uint64_t file_size, const Fail& fail) {
     std::string declared;
     for (const Element& e : h.elements) {
         need += (long double)e.count *
-                (h.ascii ? 2.0L * std::max<size_t>(e.properties.size(), 1)
-                         : (long double)e.min_bytes);
+                (h.ascii ? 2.0L * e.properties.size() : (long double)e.min_bytes);
         declared += fmt::format("{}{} {}", declared.empty() ? "" : ", ", e.count, e.name);
     }
     if (h.ascii && need > 0) need -= 1; // the file's last value needs no separator after it
