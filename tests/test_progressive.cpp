@@ -181,6 +181,43 @@ TEST_CASE("a progressive snapshot of the chains is a valid estimate, and snapsho
         CHECK(same_bits(progressive.film_a[k], plain.film_a[k]));
 }
 
+TEST_CASE("snapshots of the difference chain change no bit either, with a chain count from its "
+          "pool's ESS",
+          "[progressive]") {
+    // The difference chain sizes its chains by its pool's ESS (chains_per_batch_by_pool_ess), so
+    // their count is rarely a multiple of the launches' work-group size, and the last work-group
+    // holds work-items past the last chain, which only the kernel's range check stops. A
+    // snapshot's pool splat once left its own range (all pool samples) in the chains' parameters:
+    // after the first snapshot those work-items ran as chains, and splatted outside the films.
+    // The chains' pending splats (mlt_flush) are also added and taken out again around each
+    // snapshot, here on a two-scene target with a pool splat of its own.
+    SceneDesc s = test::cornell_box();
+    SceneDesc t = apply_edit(s, kEdits + "tallbox-gold.pbrt");
+    HostScene host = prepare_scene(s, &t, test::small_box());
+    DeviceScene scene = upload_scene(test::test_device(), host);
+    MltOptions o;
+    o.target = MLT_TARGET_DIFFERENCE;
+    o.spp = 1024;
+    o.seed = 5;
+    o.quiet = true;
+    o.bootstrap = 65536;
+    MltResult plain = run_mlt(test::test_device(), test::test_program(), scene, o);
+    INFO("chains " << plain.chains);
+    REQUIRE(plain.chains % 64 != 0);
+    int snapshots = 0;
+    SamplingControl control(0, 0.02);
+    o.control = &control;
+    o.on_snapshot = [&](const MltResult&) { ++snapshots; };
+    MltResult progressive = run_mlt(test::test_device(), test::test_program(), scene, o);
+    CHECK(snapshots >= 2);
+    CHECK(progressive.chains == plain.chains);
+    CHECK(progressive.mutations == plain.mutations);
+    REQUIRE(progressive.film_a.size() == plain.film_a.size());
+    for (size_t k = 0; k < plain.film_a.size(); ++k)
+        CHECK(same_bits(progressive.film_a[k], plain.film_a[k]));
+    CHECK(progressive.visits == plain.visits);
+}
+
 TEST_CASE("a rerender's snapshots are valid: step 1's CV alone, then the three estimates so far",
           "[progressive][rerender]") {
     SceneDesc s = test::cornell_box();

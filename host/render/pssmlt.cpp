@@ -153,7 +153,7 @@ struct ChainRun {
     uint64_t mutation_cap = 0; // 0: none
 
   private:
-    size_t take_share(size_t n);
+    MltParams with_share(size_t n, size_t& mine) const;
     void size_chains(uint32_t chains_per_batch);
     void resize_chains(uint32_t chains_per_batch); // after the plan: sizes, params, result
     void cap_timed_run(double pool_seconds);
@@ -431,24 +431,30 @@ void ChainRun::pool_pixel_map(const std::vector<float>& pool,
     use_pixel_cdf();
 }
 
-// This rank's share of n work-items as the launch range of p (host/util/world.h); the whole of
-// them in one process.
-size_t ChainRun::take_share(size_t n) {
+// p with this rank's share of n work-items as its launch range (host/util/world.h; the whole of
+// them in one process), and the share's size in `mine`. A copy: p's own range is never set, so
+// one kernel's range cannot leak into another's launches (a snapshot's pool splat, over the
+// pool's K * boot work-items, once did into the chain launches after it, which then ran chains
+// past the last and splatted outside the films).
+MltParams ChainRun::with_share(size_t n, size_t& mine) const {
     auto [first, last] = world::share(n);
-    p.first = (uint)first;
-    p.last = (uint)last;
-    return last - first;
+    MltParams q = p;
+    q.first = (uint)first;
+    q.last = (uint)last;
+    mine = last - first;
+    return q;
 }
 
 // mlt_start over this rank's share of n work-items: init 0, the pool's I values into
 // buf.targets and their pixels into buf.pool_pixels; init 1, the chains' start states from
 // buf.start.
 void ChainRun::run_start(cl_uint init, size_t n) {
-    const size_t mine = take_share(n);
+    size_t mine = 0;
+    const MltParams q = with_share(n, mine);
     cl::Kernel k(program, "mlt_start");
     KernelArgs(k)
         .scene(scene)
-        .value(p)
+        .value(q)
         .value<cl_uint>(init)
         .buffer<float>(buf.importance)
         .buffer<uint32_t>(buf.start)
@@ -482,10 +488,11 @@ void ChainRun::cap_timed_run(double pool_seconds) {
 // The pool's samples into the films (mlt_pool_splat), each with weight `weight`; clamped splats
 // are counted on the `first` splat only.
 void ChainRun::pool_splat(float weight, bool first) {
-    const size_t mine = take_share((size_t)K * boot);
+    size_t mine = 0;
+    const MltParams q = with_share((size_t)K * boot, mine);
     cl::Kernel k(program, "mlt_pool_splat");
     KernelArgs(k)
-        .value(p)
+        .value(q)
         .value<float>(weight)
         .value<cl_uint>(first ? 1u : 0u)
         .buffer<float>(buf.importance)
@@ -536,12 +543,13 @@ void ChainRun::bootstrap() {
 // The chains, in launches of about 2^20 mutations for the progress line.
 void ChainRun::run() {
     auto t0 = Clock::now();
-    const size_t mine = take_share(chains);
+    size_t mine = 0;
+    MltParams q = with_share(chains, mine);
     cl::Kernel ks(program, "mlt_step");
     KernelArgs step_args(ks);
     step_args.scene(scene);
     const size_t params_arg = step_args.index_of_next();
-    step_args.value(p)
+    step_args.value(q)
         .buffer<float>(buf.importance)
         .buffer<uint32_t>(buf.pixel_cdf)
         .buffer<float>(buf.u_cur)
@@ -570,7 +578,9 @@ void ChainRun::run() {
         p.mutations = p.splat ? (uint32_t)pacer.next(all - done)
                               : std::min(per_launch, o.burnin - done);
         if (p.mutations == 0) break;
-        step_args.reset(params_arg, p);
+        q.splat = p.splat;
+        q.mutations = p.mutations;
+        step_args.reset(params_arg, q);
         if (mine > 0) run_kernel_1d(device, ks, mine);
         done += p.mutations;
         if (p.splat) {
