@@ -214,9 +214,9 @@ void ChainRun::plan() {
 void ChainRun::size_chains(uint32_t chains_per_batch) {
     cpb = chains_per_batch;
     chains = (int)cpb * K;
-    // Draws of a chain's counter stream per mutation (mlt_step): one per coordinate
-    // (mlt_mutate_all, mlt_uniform_all), the step kind, the scene or flip, the acceptance, and one
-    // spare.
+    // Draws of a chain's counter stream per mutation (mlt_step), at most: one per coordinate
+    // (mlt_mutate_all and mlt_uniform_all take one per two, mlt_group_draws), the step kind, the
+    // scene or flip, the acceptance, and one spare.
     const double draws = dims + 4.0;
     const double stream_limit = std::floor(4294967295.0 / draws);
     // Under a time budget spp is a ceiling: one the streams cannot hold is lowered to theirs.

@@ -143,42 +143,81 @@ MLT_FN void mlt_atomic_add64(__global long* p, long v) {
 #endif
 }
 
-// The proposals of a step for every coordinate of a state, from the chain's stream: coordinate d
-// takes draw counter + d. Four coordinates at a time in vector types, lane for lane the same
-// arithmetic as the scalar tail. Issue 12: PoCL does not vectorise a work-item's own loops, and
-// the scalar loop, with two hashes and an exp per coordinate, was a fifth of PSSMLT's kernel time
-// on veach-mis; four-wide it is 7 %. Eight-wide measured slower than four (0.56 against 0.64 M
-// mutations/s, medians), and slowed the path tracing around it: 512-bit 64-bit multiplies, which
-// on this Xeon probably lower the core's clock (bench/results/throughput-issue12.md).
-// A large step: every coordinate uniform, as rng_next would draw them.
-MLT_FN void mlt_uniform_all(__global float* up, uint dims, Rng* r) {
-    const uint base = r->counter;
-    uint d = 0;
-    for (; d + 4u <= dims; d += 4u)
-        vstore4(u01_from_bits4(hash_bits4(r->key, base + d)), 0, up + d);
-    for (; d < dims; ++d)
-        up[d] = u01_from_bits(rng_bits(r, base + d));
-    r->counter = base + dims;
+// The proposals of a step for every coordinate of a state, from the chain's stream. Each 64-bit
+// draw serves two coordinates: in each group of eight coordinates from 8g, coordinate 8g + i
+// (i < 4) takes bits 40..63 (its 24-bit uniform) and bit 0 (a small step's direction) of draw
+// counter + 4g + i, and coordinate 8g + 4 + i takes bits 16..39 and bit 1 of the same draw.
+// Disjoint bits of a full-avalanche mixer: independent coordinates. A group is computed four
+// lanes wide; a last, partial group stores only its coordinates, and the counter moves past
+// whole groups. Issue 12: half the hashes (their 64-bit multiplies have no AVX2 vector form)
+// gave PSSMLT +2.7 % mutations/s on veach-mis (medians of 6 interleaved runs); exp2 is most of
+// what remains. PoCL does not vectorise a work-item's own loops; eight-wide lanes measured slower
+// than four (0.56 against 0.64 M mutations/s, medians), and slowed the path tracing around it:
+// 512-bit 64-bit multiplies, which on this Xeon probably lower the core's clock
+// (bench/results/throughput-issue12.md).
+MLT_FN uint mlt_group_draws(uint dims) {
+    return (dims + 7u) / 8u * 4u;
 }
 
-// A small step: mlt_mutate of every coordinate.
+// The two halves of a group's draws: bits 40..63 and 16..39 as uniforms in [0, 1), 24 bits each.
+MLT_FN float4 mlt_group_u(ulong4 z, int second) {
+    const ulong4 bits = second ? (z >> 16) & 0xfffffful : z >> 40;
+    return convert_float4(convert_uint4(bits)) * (1.0f / 16777216.0f);
+}
+
+// A large step: every coordinate uniform.
+MLT_FN void mlt_uniform_all(__global float* up, uint dims, Rng* r) {
+    const uint base = r->counter;
+    for (uint d = 0; d < dims; d += 8u) {
+        const ulong4 z = hash_bits4(r->key, base + d / 2u);
+        const float4 lo = mlt_group_u(z, 0), hi = mlt_group_u(z, 1);
+        if (d + 8u <= dims) {
+            vstore4(lo, 0, up + d);
+            vstore4(hi, 0, up + d + 4u);
+        } else {
+            float v[8];
+            vstore4(lo, 0, v);
+            vstore4(hi, 0, v + 4);
+            for (uint i = 0; d + i < dims; ++i)
+                up[d + i] = v[i];
+        }
+    }
+    r->counter = base + mlt_group_draws(dims);
+}
+
+// Kelemen's step (mlt_mutate) on four coordinates x from uniforms u and direction bits `up`.
+MLT_FN float4 mlt_mutate4(float4 x, float4 u, int4 upward, float s2, float log2_ratio) {
+    const float4 dv = s2 * exp2(-log2_ratio * u);
+    x += select(-dv, dv, upward);
+    x = select(x, x - 1.0f, x >= 1.0f); // only upward lanes can reach 1
+    x = select(x, x + 1.0f, x < 0.0f);  // only downward lanes can fall below 0
+    return select((float4)(0.0f), x, x < 1.0f);
+}
+
+// A small step: Kelemen's step of every coordinate, lane for lane the arithmetic of mlt_mutate.
 MLT_FN void mlt_mutate_all(__global const float* uc, __global float* up, uint dims, Rng* r,
                            float s2, float log2_ratio) {
     const uint base = r->counter;
-    uint d = 0;
-    for (; d + 4u <= dims; d += 4u) {
-        const ulong4 z = hash_bits4(r->key, base + d);
-        const float4 dv = s2 * exp2(-log2_ratio * u01_from_bits4(z));
-        const int4 upward = convert_int4(z & 1ul) == 1;
-        float4 x = vload4(0, uc + d) + select(-dv, dv, upward);
-        x = select(x, x - 1.0f, x >= 1.0f); // only upward lanes can reach 1
-        x = select(x, x + 1.0f, x < 0.0f);  // only downward lanes can fall below 0
-        x = select((float4)(0.0f), x, x < 1.0f);
-        vstore4(x, 0, up + d);
+    for (uint d = 0; d < dims; d += 8u) {
+        const ulong4 z = hash_bits4(r->key, base + d / 2u);
+        const int4 up0 = convert_int4(z & 1ul) == 1, up1 = convert_int4(z & 2ul) == 2;
+        if (d + 8u <= dims) {
+            vstore4(mlt_mutate4(vload4(0, uc + d), mlt_group_u(z, 0), up0, s2, log2_ratio), 0,
+                    up + d);
+            vstore4(mlt_mutate4(vload4(0, uc + d + 4u), mlt_group_u(z, 1), up1, s2, log2_ratio), 0,
+                    up + d + 4u);
+        } else {
+            float v[8];
+            for (uint i = 0; i < 8u; ++i)
+                v[i] = d + i < dims ? uc[d + i] : 0.0f;
+            vstore4(mlt_mutate4(vload4(0, v), mlt_group_u(z, 0), up0, s2, log2_ratio), 0, v);
+            vstore4(mlt_mutate4(vload4(0, v + 4), mlt_group_u(z, 1), up1, s2, log2_ratio), 0,
+                    v + 4);
+            for (uint i = 0; d + i < dims; ++i)
+                up[d + i] = v[i];
+        }
     }
-    for (; d < dims; ++d)
-        up[d] = mlt_mutate(uc[d], s2, log2_ratio, rng_bits(r, base + d));
-    r->counter = base + dims;
+    r->counter = base + mlt_group_draws(dims);
 }
 
 // Adds w * v to pixel `pixel` of a 3-channel fixed-point film, rounded to the nearest integer.
