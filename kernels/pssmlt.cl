@@ -147,7 +147,9 @@ __kernel void mlt_start(MLT_SCENE_KERNEL_ARGS, MltParams p, uint init,
     st.scene = r;
     st.rng_counter = 0u;
     st.large_sum = st.large_comp = 0.0f;
-    st.pad[0] = st.pad[1] = st.pad[2] = st.pad[3] = 0u;
+    st.pending_w = 0.0f;
+    st.pending_n = 0u;
+    st.pad[0] = st.pad[1] = 0u;
     states[id] = st;
 }
 
@@ -199,6 +201,44 @@ __kernel void mlt_pool_splat(MltParams p, float weight, uint first,
                    clamped);
 }
 
+// The current state's deferred splat (mlt_step): weight w, and n visits of its pixel.
+MLT_FN void mlt_flush_state(BatchFilms f, const MltParams* p, __global const float* importance,
+                            __global uint* visits, const ChainState* st, float q, float w, uint n,
+                            uint* clamped) {
+    const float3 cs = (float3)(st->c_s[0], st->c_s[1], st->c_s[2]);
+    const float3 ct = (float3)(st->c_t[0], st->c_t[1], st->c_t[2]);
+    mlt_splat_state(f.a, f.b, f.s, f.m, p, st->pixel, cs, ct, st->target,
+                    mlt_importance(p, importance, st->pixel), q, w, clamped);
+    if (n > 0u) atomic_add(visits + st->pixel, n);
+}
+
+// The chains' deferred splats (ChainState.pending_w, pending_n) into the films: sign 1 at the
+// end of the run and before a snapshot reads the films, sign -1 after the snapshot, which leaves
+// the films with the same bits as before it (rint(-x) = -rint(x), as for mlt_pool_splat's
+// corrections). So where launches end, and whether snapshots are taken, changes no bit of the
+// final films. `count`: the splats' clamped components go into the chain's counters (at the
+// end of the run only; a snapshot's counts miss them).
+__kernel void mlt_flush(MltParams p, float sign, uint count, __global const float* importance,
+                        __global const uint* pixel_cdf, __global const ChainState* states,
+                        __global long* film_a, __global long* film_b, __global long* film_s,
+                        __global long* moments, __global uint* stats, __global uint* visits) {
+    uint c = p.first + get_global_id(0);
+    if (c >= p.last) return;
+    const ChainState st = states[c];
+    const BatchFilms f =
+        mlt_batch_films(&p, c / p.chains_per_batch, film_a, film_b, film_s, moments);
+    uint clamped = 0u;
+    mlt_flush_state(f, &p, importance, visits, &st, mlt_large_density(&p, pixel_cdf, st.pixel),
+                    sign * st.pending_w, 0u, &clamped);
+    if (st.pending_n > 0u) {
+        if (sign > 0.0f)
+            atomic_add(visits + st.pixel, st.pending_n);
+        else
+            atomic_sub(visits + st.pixel, st.pending_n);
+    }
+    if (count) stats[(size_t)c * MLT_STAT_COUNT + MLT_STAT_CLAMPED] += clamped;
+}
+
 __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float* importance,
                        __global const uint* pixel_cdf, __global float* u_cur,
                        __global float* u_prop, __global ChainState* states,
@@ -221,6 +261,18 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
     const float log2_ratio = log2(p.s2 / p.s1);
     // The large steps' density at the current state's pixel, updated when the state changes.
     float q_x = mlt_large_density(&p, pixel_cdf, st.pixel);
+    // The current state's splat is deferred (issue 12): its value C / I times m is fixed while
+    // the state stays, and a splat is linear in its weight, so the weights 1 - a of the steps it
+    // survives (and, from the step that proposed it, its proposal weight) are summed in w_cur and
+    // splatted once, when the state is replaced; n_cur counts its visits the same way. What is
+    // pending when the launch ends stays in the chain's state for the next launch (mlt_flush
+    // adds it when the films are read), so the films do not depend on where launches end. About
+    // one splat per step instead of two: PSSMLT +2.4 % mutations/s on veach-mis (medians of 6
+    // interleaved runs). The same films up to fixed-point rounding. Summing the fixed-point
+    // amounts instead, bit for bit the films of one splat per state and step, measured 3.5 %
+    // slower than splatting each at once.
+    float w_cur = p.splat ? st.pending_w : 0.0f;
+    uint n_cur = p.splat ? st.pending_n : 0u;
 
     for (uint m = 0; m < p.mutations; ++m) {
         int large = rng_next(&rng) < p.p_large;
@@ -273,25 +325,21 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
             st.large_sum = t;
         }
 
-        if (p.splat) {
-            // Expected-value splats of both states (ALGORITHM.md §3); under §3.1 a large step's
-            // proposal also counts as an independent sample: weight a + 1.
-            float wy = a + (large && p.lambda_b > 0.0f ? 1.0f : 0.0f);
-            mlt_splat_state(f.a, f.b, f.s, f.m, &p, pixel, pr.c[0], pr.c[1], I, imp, q_y, wy,
-                            &count[MLT_STAT_CLAMPED]);
-            float3 cs = (float3)(st.c_s[0], st.c_s[1], st.c_s[2]);
-            float3 ct = (float3)(st.c_t[0], st.c_t[1], st.c_t[2]);
-            mlt_splat_state(f.a, f.b, f.s, f.m, &p, st.pixel, cs, ct, st.target,
-                            mlt_importance(&p, importance, st.pixel), q_x, 1.0f - a,
-                            &count[MLT_STAT_CLAMPED]);
-        }
-
+        // Expected-value splats of both states (ALGORITHM.md §3); under §3.1 a large step's
+        // proposal also counts as an independent sample: weight a + 1. The current state's share
+        // 1 - a joins its deferred weight; the proposal's is splatted now if it is rejected, and
+        // becomes the new state's deferred weight if it is accepted.
+        const float wy = a + (large && p.lambda_b > 0.0f ? 1.0f : 0.0f);
+        w_cur += 1.0f - a;
         int accept = rng_next(&rng) < a;
         uint kind = large ? MLT_STAT_LARGE_PROPOSED
                           : (flip ? MLT_STAT_FLIP_PROPOSED : MLT_STAT_SMALL_PROPOSED);
         ++count[kind];
         if (accept) {
             ++count[kind + 1u];
+            if (p.splat)
+                mlt_flush_state(f, &p, importance, visits, &st, q_x, w_cur, n_cur,
+                                &count[MLT_STAT_CLAMPED]);
             for (uint d = 0; d < p.dims; ++d)
                 uc[d] = up[d];
             st.target = I;
@@ -300,10 +348,18 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
             st.pixel = pixel;
             st.scene = r;
             q_x = q_y;
+            w_cur = wy;
+            n_cur = 0u;
+        } else if (p.splat) {
+            mlt_splat_state(f.a, f.b, f.s, f.m, &p, pixel, pr.c[0], pr.c[1], I, imp, q_y, wy,
+                            &count[MLT_STAT_CLAMPED]);
         }
         // Where the chain is after this step: the per-pixel sample count of the image.
-        if (p.splat) atomic_inc(visits + st.pixel);
+        ++n_cur;
     }
+    // Still pending at the launch's end: mlt_flush adds it when the films are read.
+    st.pending_w = p.splat ? w_cur : 0.0f;
+    st.pending_n = p.splat ? n_cur : 0u;
     st.rng_counter = rng.counter;
     states[c] = st;
     for (uint k = 0; k < MLT_STAT_COUNT; ++k)

@@ -165,6 +165,7 @@ struct ChainRun {
     void use_pixel_cdf();
     void run_start(cl_uint init, size_t n); // mlt_start: the pool (init 0) or the starts (1)
     void pool_splat(float weight, bool first);
+    void flush(float sign, bool count);
     double lambda_mpc() const {
         return expected_mutations > 0 ? expected_mutations / chains : (double)mpc;
     }
@@ -509,6 +510,29 @@ void ChainRun::pool_splat(float weight, bool first) {
     if (mine > 0) run_kernel_1d(device, k, mine);
 }
 
+// The chains' deferred splats into the films (mlt_flush): sign 1 at the end of the run (`count`:
+// with their clamped components) and before a snapshot reads the films, -1 after it.
+void ChainRun::flush(float sign, bool count) {
+    size_t mine = 0;
+    const MltParams q = with_share(chains, mine);
+    cl::Kernel k(program, "mlt_flush");
+    KernelArgs(k)
+        .value(q)
+        .value<float>(sign)
+        .value<cl_uint>(count ? 1u : 0u)
+        .buffer<float>(buf.importance)
+        .buffer<uint32_t>(buf.pixel_cdf)
+        .buffer<ChainState>(buf.states)
+        .buffer<cl_long>(buf.film_a)
+        .buffer<cl_long>(buf.film_b)
+        .buffer<cl_long>(buf.film_s)
+        .buffer<cl_long>(buf.moments)
+        .buffer<uint32_t>(buf.stats)
+        .buffer<uint32_t>(buf.visits)
+        .done();
+    if (mine > 0) run_kernel_1d(device, k, mine);
+}
+
 // I of every pool sample on the device, then b_k and the start states.
 void ChainRun::bootstrap() {
     auto t0 = Clock::now();
@@ -598,6 +622,7 @@ void ChainRun::run() {
             o.control->snapshot_written();
         }
     }
+    if (splatted > 0) flush(1.0f, true);
     progress.done();
     res.seconds_chains = seconds_since(t0);
 }
@@ -692,6 +717,9 @@ void ChainRun::resolve_moments(MltResult& r) {
 
 MltResult ChainRun::resolve(uint32_t splat_mutations, bool last) {
     MltResult r = res;
+    // A snapshot: the chains' pending splats into the films while they are read (run() adds them
+    // for good at the end).
+    if (!last) flush(1.0f, false);
     // The pool went into the films with weight 1, right for lambda_mpc() mutations per chain
     // (lambda_boot); after m of them its weight is m / lambda_mpc() (a snapshot, a deadline, a
     // timed run's estimate). The correction is splatted, read with the films, and for a snapshot
@@ -715,6 +743,7 @@ MltResult ChainRun::resolve(uint32_t splat_mutations, bool last) {
     world::sum(r.visits);
     if (o.per_sample) resolve_moments(r);
     if (correction != 0.0f && !last) pool_splat(-correction, false);
+    if (!last) flush(-1.0f, false);
     return r;
 }
 

@@ -292,7 +292,12 @@ typedef struct {
     // mean(I) (ALGORITHM.md §3.1; q = 1 for uniform large steps): sum I / q, Kahan-compensated
     // by large_comp, for b-hat_k.
     float large_sum, large_comp;
-    uint pad[4];
+    // The current state's deferred splat (mlt_step): the weight and the visits it has gathered
+    // that are not in the films yet. mlt_flush adds them at the end of the run, and before a
+    // snapshot reads the films (taking them out again after it).
+    float pending_w;
+    uint pending_n;
+    uint pad[2];
 } ChainState;
 
 // Per-chain counters, summed by the host: X(name) is counter MLT_STAT_<name>, numbered from 0 in
