@@ -135,7 +135,7 @@ std::string take_output(const RerenderOutput& r, Image& out) {
     for (const char* step : {"step1_", "step2_", ""}) {
         auto it = r.metadata.find(fmt::format("mltedit:{}b_relative_error", step));
         if (it != r.metadata.end())
-            summary += fmt::format(", {}b ±{:.2g} %",
+            summary += fmt::format("{}{}b ±{:.2g} %", summary.empty() ? "" : ", ",
                                    *step ? fmt::format("step {} ", step[4]) : "",
                                    100 * std::stod(it->second));
     }
