@@ -159,10 +159,10 @@ MLT_FN uint mlt_group_draws(uint dims) {
     return (dims + 7u) / 8u * 4u;
 }
 
-// The two halves of a group's draws: bits 40..63 and 16..39 as uniforms in [0, 1), 24 bits each.
+// The two halves of a group's draws: bits 40..63 and 16..39 as uniforms in [0, 1), 24 bits each
+// (u01_from_bits4 reads the top 24; shifting by 24 brings bits 16..39 there).
 MLT_FN float4 mlt_group_u(ulong4 z, int second) {
-    const ulong4 bits = second ? (z >> 16) & 0xfffffful : z >> 40;
-    return convert_float4(convert_uint4(bits)) * (1.0f / 16777216.0f);
+    return u01_from_bits4(second ? z << 24 : z);
 }
 
 // A large step: every coordinate uniform.
