@@ -69,16 +69,20 @@ int count_mismatches(const SceneGeometry& g, const std::vector<Ray>& rays) {
     int mismatches = 0;
     for (const Ray& ray : rays) {
         Hit bvh_hit{}, ref_hit{};
-        int bvh_found = scene_intersect(g.nodes.data(), g.prims.data(), g.vertices.data(),
+        int bvh_found = scene_intersect(g.nodes.data(), g.packs.data(), g.prims.data(),
                                         g.spheres.data(), ray, &bvh_hit);
         int ref_found = brute_closest(g, ray, &ref_hit);
-        int occluded = scene_occluded(g.nodes.data(), g.prims.data(), g.vertices.data(),
-                                      g.spheres.data(), ray);
+        int occluded =
+            scene_occluded(g.nodes.data(), g.packs.data(), g.prims.data(), g.spheres.data(), ray);
         bool ok = bvh_found == ref_found && occluded == ref_found;
         // Two primitives can tie at exactly the same t; then either is a correct answer.
+        // The packed test must give each triangle's own bits: t and, for the same primitive,
+        // the barycentrics too.
         if (ok && ref_found)
-            ok = bvh_hit.t == ref_hit.t &&
-                 (bvh_hit.prim == ref_hit.prim || prim_t(g, ray, bvh_hit.prim) == ref_hit.t);
+            ok =
+                bvh_hit.t == ref_hit.t &&
+                (bvh_hit.prim == ref_hit.prim ? bvh_hit.b1 == ref_hit.b1 && bvh_hit.b2 == ref_hit.b2
+                                              : prim_t(g, ray, bvh_hit.prim) == ref_hit.t);
         if (!ok && ++mismatches <= 3)
             WARN("mismatch: o=(" << ray.o.x << "," << ray.o.y << "," << ray.o.z << ") d=("
                                  << ray.d.x << "," << ray.d.y << "," << ray.d.z
@@ -153,10 +157,51 @@ void check_invariants(const std::vector<BvhNode>& nodes, size_t num_prims) {
     CHECK(std::count(prim_seen.begin(), prim_seen.end(), 1) == long(num_prims));    // each once
 }
 
+// The lanes of one leaf's pack: each of its `count` primitives once, in order, a triangle's
+// vertices bit for bit, a sphere flagged with zero coordinates, padding a copy of a triangle lane
+// (or unused when the pack has none). Returns the number of faults.
+int check_pack(const SceneGeometry& g, const TriPack& pk, uint32_t count,
+               std::vector<int>& prim_seen) {
+    int bad = 0;
+    const uint32_t first = pk.prim[0] & ~MLT_PACK_SPHERE;
+    int first_triangle = -1;
+    for (uint32_t lane = 0; lane < 4; ++lane) {
+        if (lane >= count) {
+            if (first_triangle < 0) {
+                bad += pk.prim[lane] != MLT_PACK_UNUSED;
+                continue;
+            }
+            bad += pk.prim[lane] != pk.prim[first_triangle];
+            for (int c = 0; c < 3; ++c)
+                for (int k = 0; k < 3; ++k)
+                    bad += pk.p[c][k][lane] != pk.p[c][k][first_triangle];
+            continue;
+        }
+        const uint32_t index = pk.prim[lane] & ~MLT_PACK_SPHERE;
+        if (index != first + lane || index >= g.prims.size()) {
+            ++bad;
+            continue;
+        }
+        ++prim_seen[index];
+        const Primitive& prim = g.prims[index];
+        const bool sphere = (pk.prim[lane] & MLT_PACK_SPHERE) != 0;
+        bad += sphere != (prim.kind == MLT_PRIM_SPHERE);
+        const uint32_t v[3] = {prim.v0, prim.v1, prim.v2};
+        for (int c = 0; c < 3; ++c)
+            for (int k = 0; k < 3; ++k)
+                bad += pk.p[c][k][lane] != (sphere ? 0.0f : g.vertices[v[c]].p[k]);
+        if (!sphere && first_triangle < 0) first_triangle = (int)lane;
+    }
+    return bad;
+}
+
 // The 4-wide tree (bvh4.h): every primitive in exactly one leaf slot, every node reached once,
 // a child's slot boxes inside its parent's slot box, leaves of at most 4, depth within the
-// traversal stack's bound, unused slots flagged and zero-filled.
-void check_invariants4(const std::vector<Bvh4Node>& nodes, size_t num_prims) {
+// traversal stack's bound, unused slots flagged and zero-filled. With `g`, the nodes are its
+// packed ones (tri_packs.h): a leaf's primitives are its packs' lanes, which must hold their
+// triangles' vertices exactly, and its padding lanes copies of a triangle lane.
+void check_invariants4(const std::vector<Bvh4Node>& nodes, size_t num_prims,
+                       const SceneGeometry* g = nullptr) {
     REQUIRE(!nodes.empty());
     std::vector<int> prim_seen(num_prims, 0), node_seen(nodes.size(), 0);
     struct Item {
@@ -166,7 +211,7 @@ void check_invariants4(const std::vector<Bvh4Node>& nodes, size_t num_prims) {
     };
     std::vector<Item> stack{{0, 0, {-MLT_INF, -MLT_INF, -MLT_INF}, {MLT_INF, MLT_INF, MLT_INF}}};
     node_seen[0] = 1;
-    int max_depth = 0, bad_boxes = 0, bad_links = 0, bad_empty = 0;
+    int max_depth = 0, bad_boxes = 0, bad_links = 0, bad_empty = 0, bad_packs = 0;
     while (!stack.empty()) {
         Item item = stack.back();
         stack.pop_back();
@@ -183,9 +228,14 @@ void check_invariants4(const std::vector<Bvh4Node>& nodes, size_t num_prims) {
                 bad_boxes += !(lo[k] <= hi[k] && lo[k] >= item.lo[k] && hi[k] <= item.hi[k]);
             if (n.count[i] > 0) {
                 REQUIRE(n.count[i] <= 4);
-                REQUIRE(size_t(n.child[i]) + n.count[i] <= num_prims);
-                for (uint32_t p = n.child[i]; p < n.child[i] + n.count[i]; ++p)
-                    ++prim_seen[p];
+                if (!g) {
+                    REQUIRE(size_t(n.child[i]) + n.count[i] <= num_prims);
+                    for (uint32_t p = n.child[i]; p < n.child[i] + n.count[i]; ++p)
+                        ++prim_seen[p];
+                    continue;
+                }
+                REQUIRE(size_t(n.child[i]) < g->packs.size());
+                bad_packs += check_pack(*g, g->packs[n.child[i]], n.count[i], prim_seen);
                 continue;
             }
             const uint32_t c = n.child[i];
@@ -199,6 +249,7 @@ void check_invariants4(const std::vector<Bvh4Node>& nodes, size_t num_prims) {
     CHECK(bad_boxes == 0);
     CHECK(bad_links == 0);
     CHECK(bad_empty == 0);
+    CHECK(bad_packs == 0);
     CHECK(max_depth < MLT_BVH4_MAX_DEPTH);
     CHECK(std::count(node_seen.begin(), node_seen.end(), 1) == long(nodes.size())); // all reached
     CHECK(std::count(prim_seen.begin(), prim_seen.end(), 1) == long(num_prims));    // each once
@@ -212,8 +263,9 @@ void check_leaf_bounds(const SceneGeometry& g) {
             if (n.count[slot] == MLT_BVH4_EMPTY || n.count[slot] == 0) continue;
             const float lo[3] = {n.lo_x[slot], n.lo_y[slot], n.lo_z[slot]};
             const float hi[3] = {n.hi_x[slot], n.hi_y[slot], n.hi_z[slot]};
-            for (uint32_t i = n.child[slot]; i < n.child[slot] + n.count[slot]; ++i) {
-                const Primitive& p = g.prims[i];
+            for (uint32_t lane = 0; lane < n.count[slot]; ++lane) {
+                const TriPack& pk = g.packs[n.child[slot] + lane / 4];
+                const Primitive& p = g.prims[pk.prim[lane % 4] & ~MLT_PACK_SPHERE];
                 for (int k = 0; k < 3; ++k) {
                     if (p.kind == MLT_PRIM_TRIANGLE) {
                         for (uint32_t v : {p.v0, p.v1, p.v2})
@@ -292,7 +344,7 @@ SceneDesc random_spheres(int count, Rng& rng) {
 TEST_CASE("bvh: random triangle soup matches brute force", "[bvh]") {
     Rng rng(1);
     SceneGeometry g = build_geometry(triangle_soup(3000, rng));
-    check_invariants4(g.nodes, g.prims.size());
+    check_invariants4(g.nodes, g.prims.size(), &g);
     check_leaf_bounds(g);
     std::vector<Ray> rays = random_rays(g, 10000, rng);
     // Rays aimed at vertices and edge midpoints, where boxes and triangles touch.
@@ -315,7 +367,7 @@ TEST_CASE("bvh: random triangle soup matches brute force", "[bvh]") {
 TEST_CASE("bvh: random spheres match brute force", "[bvh]") {
     Rng rng(2);
     SceneGeometry g = build_geometry(random_spheres(400, rng));
-    check_invariants4(g.nodes, g.prims.size());
+    check_invariants4(g.nodes, g.prims.size(), &g);
     check_leaf_bounds(g);
     CHECK(count_mismatches(g, random_rays(g, 10000, rng)) == 0);
 }
@@ -325,7 +377,7 @@ TEST_CASE("bvh: triangles and spheres together match brute force", "[bvh]") {
     SceneDesc scene = triangle_soup(1000, rng);
     scene.spheres = random_spheres(100, rng).spheres;
     SceneGeometry g = build_geometry(scene);
-    check_invariants4(g.nodes, g.prims.size());
+    check_invariants4(g.nodes, g.prims.size(), &g);
     CHECK(count_mismatches(g, random_rays(g, 10000, rng)) == 0);
 }
 
@@ -393,7 +445,7 @@ TEST_CASE("bvh: small and deep trees match brute force", "[bvh]") {
     SECTION("one to five triangles: the root is a leaf, or has leaves for slots") {
         for (int n = 1; n <= 5; ++n) {
             SceneGeometry g = build_geometry(triangle_soup(n, rng));
-            check_invariants4(g.nodes, g.prims.size());
+            check_invariants4(g.nodes, g.prims.size(), &g);
             CHECK(count_mismatches(g, random_rays(g, 2000, rng)) == 0);
         }
     }
@@ -409,7 +461,7 @@ TEST_CASE("bvh: small and deep trees match brute force", "[bvh]") {
         }
         scene.meshes.push_back(mesh);
         SceneGeometry g = build_geometry(scene);
-        check_invariants4(g.nodes, g.prims.size());
+        check_invariants4(g.nodes, g.prims.size(), &g);
         std::vector<Ray> rays = random_rays(g, 4000, rng);
         for (int i = 0; i < 2000; ++i) { // along the row, through every triangle
             Ray ray;
@@ -427,10 +479,10 @@ TEST_CASE("bvh: an empty scene never reports a hit", "[bvh]") {
     REQUIRE(g.nodes.size() == 1);
     Ray ray{make_float3(0, 0, 0), make_float3(0, 0, 1), MLT_INF};
     Hit hit;
-    CHECK(scene_intersect(g.nodes.data(), g.prims.data(), g.vertices.data(), g.spheres.data(), ray,
+    CHECK(scene_intersect(g.nodes.data(), g.packs.data(), g.prims.data(), g.spheres.data(), ray,
                           &hit) == 0);
-    CHECK(scene_occluded(g.nodes.data(), g.prims.data(), g.vertices.data(), g.spheres.data(),
-                         ray) == 0);
+    CHECK(scene_occluded(g.nodes.data(), g.packs.data(), g.prims.data(), g.spheres.data(), ray) ==
+          0);
 }
 
 TEST_CASE("bvh: the build is deterministic", "[bvh]") {
@@ -440,6 +492,8 @@ TEST_CASE("bvh: the build is deterministic", "[bvh]") {
     REQUIRE(ga.nodes.size() == gb.nodes.size());
     CHECK(std::memcmp(ga.nodes.data(), gb.nodes.data(), ga.nodes.size() * sizeof(Bvh4Node)) == 0);
     CHECK(std::memcmp(ga.prims.data(), gb.prims.data(), ga.prims.size() * sizeof(Primitive)) == 0);
+    REQUIRE(ga.packs.size() == gb.packs.size());
+    CHECK(std::memcmp(ga.packs.data(), gb.packs.data(), ga.packs.size() * sizeof(TriPack)) == 0);
 }
 
 TEST_CASE("bvh: primitives keep their material, flags and area light", "[bvh]") {
@@ -499,7 +553,7 @@ TEST_CASE("bvh: shared scenes match brute force", "[bvh][scenes]") {
         options.lenient = c.lenient;
         SceneGeometry g = build_geometry(load_scene(c.path, options));
         REQUIRE(!g.prims.empty());
-        check_invariants4(g.nodes, g.prims.size());
+        check_invariants4(g.nodes, g.prims.size(), &g);
         check_leaf_bounds(g);
         // Brute force costs rays x primitives: keep it near 1e8 primitive tests (the coffee
         // scene, ~240k triangles, gets some 400 rays; the small scenes 10^4).

@@ -27,7 +27,7 @@ struct Rng {
 };
 
 int intersect(const SceneGeometry& g, Ray ray, Hit* hit) {
-    return scene_intersect(g.nodes.data(), g.prims.data(), g.vertices.data(), g.spheres.data(), ray,
+    return scene_intersect(g.nodes.data(), g.packs.data(), g.prims.data(), g.spheres.data(), ray,
                            hit);
 }
 
@@ -292,8 +292,8 @@ TEST_CASE("intersect: spheres are hit from inside", "[intersect]") {
         CHECK(dot(sp.ng, ray.d) > 0.0f); // outward normal, seen from inside
         // A segment ending before the surface is not occluded.
         ray.tmax = hit.t * 0.99f;
-        CHECK(!scene_occluded(g.nodes.data(), g.prims.data(), g.vertices.data(), g.spheres.data(),
-                              ray));
+        CHECK(
+            !scene_occluded(g.nodes.data(), g.packs.data(), g.prims.data(), g.spheres.data(), ray));
     }
 }
 

@@ -3,6 +3,7 @@
 
 #include "host/upload/bvh.h"
 #include "host/upload/bvh4.h"
+#include "host/upload/tri_packs.h"
 
 #include <cmath>
 
@@ -111,6 +112,7 @@ SceneGeometry build_geometry(const SceneDesc& scene) {
     }
     geo.prims = std::move(prims);
     geo.prim_area_light = std::move(area_light);
+    geo.packs = pack_leaves(geo.nodes, geo.prims, geo.vertices);
     if (!geo.prims.empty()) {
         const BvhNode& root = bvh.nodes[0];
         geo.bounds_min = make_float3(root.bmin[0], root.bmin[1], root.bmin[2]);

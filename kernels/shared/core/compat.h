@@ -19,6 +19,7 @@
 #define make_float2(x, y) ((float2)((x), (y)))
 #define MLT_INF INFINITY
 #define MLT_ASSERT(c)
+#define MLT_SPLAT4(s) ((float4)(s)) // a float4 of four equal lanes
 
 #else
 // ----------------------------------------------------------------------------- C++17 host
@@ -33,6 +34,7 @@
 #define MLT_CONSTANT
 #define MLT_INF std::numeric_limits<float>::infinity()
 #define MLT_ASSERT(c) assert(c)
+#define MLT_SPLAT4(s) splat4(s)
 
 typedef uint32_t uint;
 typedef uint64_t ulong;
@@ -138,30 +140,103 @@ inline float3 sqrt(float3 a) {
 inline float3 exp(float3 a) {
     return {std::exp(a.x), std::exp(a.y), std::exp(a.z)};
 }
-// float4: just what the 4-wide BVH's slab test uses (bvh_traverse.h), lane by lane in the same
-// order of operations as OpenCL's, so host tests see the kernels' rounding.
+// float4 and int4: what the 4-wide BVH's slab test and the packed triangle test use
+// (bvh_traverse.h, intersect.h), lane by lane in the same order of operations as OpenCL's, so host
+// tests see the kernels' rounding. Relational functions give OpenCL's vector truth (-1 or 0 per
+// lane); select and any read a lane's most significant bit, as OpenCL's vector forms do.
 struct float4 {
     float x, y, z, w;
 };
+struct int4 {
+    int x, y, z, w;
+};
+template <typename F> inline float4 lanes4(float4 a, float4 b, F f) {
+    return {f(a.x, b.x), f(a.y, b.y), f(a.z, b.z), f(a.w, b.w)};
+}
+template <typename F> inline int4 truth4(float4 a, float4 b, F f) {
+    return {f(a.x, b.x) ? -1 : 0, f(a.y, b.y) ? -1 : 0, f(a.z, b.z) ? -1 : 0, f(a.w, b.w) ? -1 : 0};
+}
+inline float4 splat4(float s) {
+    return {s, s, s, s};
+}
+inline float4 operator+(float4 a, float4 b) {
+    return lanes4(a, b, [](float p, float q) { return p + q; });
+}
+inline float4 operator-(float4 a, float4 b) {
+    return lanes4(a, b, [](float p, float q) { return p - q; });
+}
+inline float4 operator*(float4 a, float4 b) {
+    return lanes4(a, b, [](float p, float q) { return p * q; });
+}
+inline float4 operator/(float4 a, float4 b) {
+    return lanes4(a, b, [](float p, float q) { return p / q; });
+}
+inline float4 operator-(float4 a) {
+    return {-a.x, -a.y, -a.z, -a.w};
+}
 inline float4 operator-(float4 a, float s) {
-    return {a.x - s, a.y - s, a.z - s, a.w - s};
+    return a - splat4(s);
 }
 inline float4 operator*(float4 a, float s) {
-    return {a.x * s, a.y * s, a.z * s, a.w * s};
+    return a * splat4(s);
+}
+inline float4 operator*(float s, float4 a) {
+    return splat4(s) * a;
+}
+inline float4 operator/(float s, float4 a) {
+    return splat4(s) / a;
 }
 inline float4 fmin(float4 a, float4 b) {
-    return {std::fmin(a.x, b.x), std::fmin(a.y, b.y), std::fmin(a.z, b.z), std::fmin(a.w, b.w)};
+    return lanes4(a, b, [](float p, float q) { return std::fmin(p, q); });
 }
 inline float4 fmax(float4 a, float4 b) {
-    return {std::fmax(a.x, b.x), std::fmax(a.y, b.y), std::fmax(a.z, b.z), std::fmax(a.w, b.w)};
+    return lanes4(a, b, [](float p, float q) { return std::fmax(p, q); });
 }
 inline float4 fmin(float4 a, float s) {
-    return fmin(a, float4{s, s, s, s});
+    return fmin(a, splat4(s));
 }
 inline float4 fmax(float4 a, float s) {
-    return fmax(a, float4{s, s, s, s});
+    return fmax(a, splat4(s));
+}
+inline float4 fma(float4 a, float4 b, float4 c) {
+    return {std::fma(a.x, b.x, c.x), std::fma(a.y, b.y, c.y), std::fma(a.z, b.z, c.z),
+            std::fma(a.w, b.w, c.w)};
+}
+inline int4 isequal(float4 a, float4 b) {
+    return truth4(a, b, [](float p, float q) { return p == q; });
+}
+inline int4 isless(float4 a, float4 b) {
+    return truth4(a, b, [](float p, float q) { return p < q; });
+}
+inline int4 islessequal(float4 a, float4 b) {
+    return truth4(a, b, [](float p, float q) { return p <= q; });
+}
+inline int4 isgreater(float4 a, float4 b) {
+    return truth4(a, b, [](float p, float q) { return p > q; });
+}
+inline int4 isgreaterequal(float4 a, float4 b) {
+    return truth4(a, b, [](float p, float q) { return p >= q; });
+}
+inline int4 operator|(int4 a, int4 b) {
+    return {a.x | b.x, a.y | b.y, a.z | b.z, a.w | b.w};
+}
+inline int4 operator&(int4 a, int4 b) {
+    return {a.x & b.x, a.y & b.y, a.z & b.z, a.w & b.w};
+}
+inline int4 operator~(int4 a) {
+    return {~a.x, ~a.y, ~a.z, ~a.w};
+}
+inline float4 select(float4 a, float4 b, int4 c) {
+    return {c.x < 0 ? b.x : a.x, c.y < 0 ? b.y : a.y, c.z < 0 ? b.z : a.z, c.w < 0 ? b.w : a.w};
+}
+inline int any(int4 c) {
+    return (c.x | c.y | c.z | c.w) < 0;
 }
 inline float4 vload4(size_t offset, const float* p) {
+    p += 4 * offset;
+    return {p[0], p[1], p[2], p[3]};
+}
+inline int4 vload4(size_t offset, const int* p) {
     p += 4 * offset;
     return {p[0], p[1], p[2], p[3]};
 }

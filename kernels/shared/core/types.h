@@ -22,7 +22,8 @@
 // test in float4 arithmetic prices all four (issue 12: PoCL does not vectorise across work-items,
 // so the SIMD lanes have to come from within one ray's work). Slot i is
 //   interior:  count[i] == 0, child[i] the index of its node;
-//   leaf:      count[i] > 0, primitives [child[i], child[i] + count[i]) of the reordered array;
+//   leaf:      count[i] > 0 primitives, in the TriPacks [child[i], child[i] + ceil(count[i] / 4))
+//              (below; host/upload/tri_packs.h), lanes in the order of the reordered array;
 //   unused:    count[i] == MLT_BVH4_EMPTY (its box is never tested: NaN or inverted boxes pass a
 //              slab test in some lanes, so emptiness is a flag, not a box).
 #define MLT_BVH4_EMPTY 0xFFFFFFFFu
@@ -33,6 +34,22 @@ typedef struct {
     uint child[4];
     uint count[4];
 } Bvh4Node;
+
+// Four primitives of a BVH leaf, packed for one float4 watertight test (intersect.h,
+// intersect_pack): p[v][k] holds coordinate k of vertex v of the four lanes' triangles, so a
+// ray's shear axes pick whole float4s, and nothing is read through Primitive and Vertex until a
+// hit is known. 160 bytes. prim[lane] is the lane's index into the primitive array:
+//   a triangle:  its index;
+//   a sphere:    its index | MLT_PACK_SPHERE, its p all zero (a degenerate triangle never hits);
+//   padding:     past the leaf's count, a copy of the pack's first triangle lane (it ties with
+//                that lane and loses the tie, so it never reports), or all zero and
+//                MLT_PACK_UNUSED in a pack without triangles.
+#define MLT_PACK_SPHERE 0x80000000u
+#define MLT_PACK_UNUSED 0xFFFFFFFFu
+typedef struct {
+    float p[3][3][4];
+    uint prim[4];
+} TriPack;
 
 // A mesh vertex in world space (meshes are flattened at load time).
 typedef struct {
@@ -349,6 +366,7 @@ typedef struct {
 // compares the host's layout with the device's; host/cl/kernel_args.h spells their OpenCL names.
 #define MLT_SHARED_STRUCTS(X)                                                                      \
     X(Bvh4Node, 128)                                                                               \
+    X(TriPack, 160)                                                                                \
     X(Vertex, 32)                                                                                  \
     X(Primitive, 32)                                                                               \
     X(Sphere, 16)                                                                                  \

@@ -48,9 +48,9 @@ MLT_FN void bvh4_box_entries(const MLT_GLOBAL Bvh4Node* n, const PreparedRay* r,
 }
 
 // Closest hit (any_hit == 0) or the first hit found (any_hit != 0) with 0 < t < ray.tmax.
-MLT_FN int bvh_traverse(const MLT_GLOBAL Bvh4Node* nodes, const MLT_GLOBAL Primitive* prims,
-                        const MLT_GLOBAL Vertex* verts, const MLT_GLOBAL Sphere* spheres, Ray ray,
-                        int any_hit, Hit* hit) {
+MLT_FN int bvh_traverse(const MLT_GLOBAL Bvh4Node* nodes, const MLT_GLOBAL TriPack* packs,
+                        const MLT_GLOBAL Primitive* prims, const MLT_GLOBAL Sphere* spheres,
+                        Ray ray, int any_hit, Hit* hit) {
     PreparedRay r = prepare_ray(ray);
     uint stack_child[MLT_BVH4_STACK_SIZE];
     uint stack_count[MLT_BVH4_STACK_SIZE];
@@ -95,8 +95,10 @@ MLT_FN int bvh_traverse(const MLT_GLOBAL Bvh4Node* nodes, const MLT_GLOBAL Primi
                 continue;
             }
         } else {
-            for (uint i = child; i < child + count; ++i) {
-                if (intersect_primitive(prims, verts, spheres, &r, i, tmax, hit)) {
+            // A leaf: `count` primitives in the packs from `child` on, four to a pack.
+            for (uint k = 0u; k < count; k += 4u) {
+                if (intersect_pack(packs + child + k / 4u, prims, spheres, &r, tmax, any_hit,
+                                   hit)) {
                     if (any_hit) return 1;
                     tmax = hit->t;
                     found = 1;
@@ -118,17 +120,17 @@ MLT_FN int bvh_traverse(const MLT_GLOBAL Bvh4Node* nodes, const MLT_GLOBAL Primi
     }
 }
 
-MLT_FN int scene_intersect(const MLT_GLOBAL Bvh4Node* nodes, const MLT_GLOBAL Primitive* prims,
-                           const MLT_GLOBAL Vertex* verts, const MLT_GLOBAL Sphere* spheres,
+MLT_FN int scene_intersect(const MLT_GLOBAL Bvh4Node* nodes, const MLT_GLOBAL TriPack* packs,
+                           const MLT_GLOBAL Primitive* prims, const MLT_GLOBAL Sphere* spheres,
                            Ray ray, Hit* hit) {
-    return bvh_traverse(nodes, prims, verts, spheres, ray, 0, hit);
+    return bvh_traverse(nodes, packs, prims, spheres, ray, 0, hit);
 }
 
-MLT_FN int scene_occluded(const MLT_GLOBAL Bvh4Node* nodes, const MLT_GLOBAL Primitive* prims,
-                          const MLT_GLOBAL Vertex* verts, const MLT_GLOBAL Sphere* spheres,
+MLT_FN int scene_occluded(const MLT_GLOBAL Bvh4Node* nodes, const MLT_GLOBAL TriPack* packs,
+                          const MLT_GLOBAL Primitive* prims, const MLT_GLOBAL Sphere* spheres,
                           Ray ray) {
     Hit hit;
-    return bvh_traverse(nodes, prims, verts, spheres, ray, 1, &hit);
+    return bvh_traverse(nodes, packs, prims, spheres, ray, 1, &hit);
 }
 
 #endif // MLTEDIT_BVH_TRAVERSE_H

@@ -130,6 +130,14 @@ MLT_FN int intersect_triangle(const PreparedRay* r, const MLT_GLOBAL float* p0,
     return 1;
 }
 
+// difference_of_products lane by lane.
+MLT_FN float4 difference_of_products4(float4 a, float4 b, float4 c, float4 d) {
+    float4 cd = c * d;
+    float4 err = fma(-c, d, cd);
+    float4 dop = fma(a, b, -cd);
+    return dop + err;
+}
+
 // Sphere hit with 0 < t < tmax: the nearer root if it qualifies, else the farther one (so a ray
 // starting inside finds the surface ahead of it).
 MLT_FN int intersect_sphere(const PreparedRay* r, const MLT_GLOBAL Sphere* s, float tmax,
@@ -184,6 +192,86 @@ MLT_FN int intersect_primitive(const MLT_GLOBAL Primitive* prims, const MLT_GLOB
     hit->b1 = b1;
     hit->b2 = b2;
     return 1;
+}
+
+// The closest hit with 0 < t < tmax among a TriPack's primitives (types.h), or with any_hit != 0
+// the first found; fills *hit and returns 1. The four triangles are tested at once, each lane by
+// intersect_triangle's arithmetic in the same order, so a lane's t and barycentrics are the bits
+// intersect_triangle gives for its triangle (tests/test_bvh.cpp compares them). Ties go to the
+// lowest lane, as a loop over the leaf's primitives in order gives them; a sphere lane is tested
+// after the triangles, so a sphere and a triangle at exactly the same t resolve to the triangle.
+MLT_FN int intersect_pack(const MLT_GLOBAL TriPack* pk, const MLT_GLOBAL Primitive* prims,
+                          const MLT_GLOBAL Sphere* spheres, const PreparedRay* r, float tmax,
+                          int any_hit, Hit* hit) {
+#ifdef __OPENCL_C_VERSION__
+#pragma OPENCL FP_CONTRACT OFF // as in intersect_triangle: watertightness
+#endif
+    const float4 zero = MLT_SPLAT4(0.0f);
+    float4 az = vload4(0, pk->p[0][r->kz]) - r->oz;
+    float4 bz = vload4(0, pk->p[1][r->kz]) - r->oz;
+    float4 cz = vload4(0, pk->p[2][r->kz]) - r->oz;
+    float4 ax = vload4(0, pk->p[0][r->kx]) - r->ox + r->sx * az;
+    float4 ay = vload4(0, pk->p[0][r->ky]) - r->oy + r->sy * az;
+    float4 bx = vload4(0, pk->p[1][r->kx]) - r->ox + r->sx * bz;
+    float4 by = vload4(0, pk->p[1][r->ky]) - r->oy + r->sy * bz;
+    float4 cx = vload4(0, pk->p[2][r->kx]) - r->ox + r->sx * cz;
+    float4 cy = vload4(0, pk->p[2][r->ky]) - r->oy + r->sy * cz;
+
+    float4 u = cx * by - cy * bx;
+    float4 v = ax * cy - ay * cx;
+    float4 w = bx * ay - by * ax;
+    int4 exact = isequal(u, zero) | isequal(v, zero) | isequal(w, zero);
+    if (any(exact)) { // sphere lanes (all zero) come here too; their det stays 0
+        u = select(u, difference_of_products4(cx, by, cy, bx), exact);
+        v = select(v, difference_of_products4(ax, cy, ay, cx), exact);
+        w = select(w, difference_of_products4(bx, ay, by, ax), exact);
+    }
+    int4 outside = (isless(u, zero) | isless(v, zero) | isless(w, zero)) &
+                   (isgreater(u, zero) | isgreater(v, zero) | isgreater(w, zero));
+    float4 det = u + v + w;
+    float4 t_scaled = (u * az + v * bz + w * cz) * r->sz;
+    int4 det_pos = isgreater(det, zero);
+    int4 behind =
+        (det_pos & islessequal(t_scaled, zero)) | (~det_pos & isgreaterequal(t_scaled, zero));
+    float4 inv_det = 1.0f / det;
+    float4 t = t_scaled * inv_det;
+    int4 hits =
+        ~outside & ~isequal(det, zero) & ~behind & isgreater(t, zero) & isless(t, MLT_SPLAT4(tmax));
+    int found = 0;
+    if (any(hits)) {
+        if (any_hit) return 1;
+        float t_lane[4], b1_lane[4], b2_lane[4];
+        vstore4(select(MLT_SPLAT4(MLT_INF), t, hits), 0, t_lane);
+        vstore4(v * inv_det, 0, b1_lane);
+        vstore4(w * inv_det, 0, b2_lane);
+        for (int i = 0; i < 4; ++i) {
+            if (!(t_lane[i] < tmax)) continue;
+            tmax = t_lane[i];
+            hit->t = t_lane[i];
+            hit->prim = pk->prim[i];
+            hit->b1 = b1_lane[i];
+            hit->b2 = b2_lane[i];
+            found = 1;
+        }
+    }
+    // A lane's top bit marks a sphere (or a pack without triangles): rare, so one test skips it.
+    if (any(vload4(0, (const MLT_GLOBAL int*)pk->prim))) {
+        for (int i = 0; i < 4; ++i) {
+            uint index = pk->prim[i];
+            if (index == MLT_PACK_UNUSED || !(index & MLT_PACK_SPHERE)) continue;
+            index &= ~MLT_PACK_SPHERE;
+            float ts;
+            if (!intersect_sphere(r, spheres + prims[index].v0, tmax, &ts)) continue;
+            if (any_hit) return 1;
+            tmax = ts;
+            hit->t = ts;
+            hit->prim = index;
+            hit->b1 = 0.0f;
+            hit->b2 = 0.0f;
+            found = 1;
+        }
+    }
+    return found;
 }
 
 #endif // MLTEDIT_INTERSECT_H

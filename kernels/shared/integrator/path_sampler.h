@@ -176,7 +176,7 @@ MLT_FN PathResult trace_path(const SceneView* sc, const SampleSource* src, uint 
     for (uint bounce = 0;; ++bounce) {
         Hit hit;
         ++res.rays;
-        if (!scene_intersect(sc->nodes, sc->prims, sc->verts, sc->spheres, ray, &hit)) {
+        if (!scene_intersect(sc->nodes, sc->packs, sc->prims, sc->spheres, ray, &hit)) {
             path_add_escaped(sc, &res, &st, ns, ray.d);
             break;
         }

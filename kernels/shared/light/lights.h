@@ -240,7 +240,7 @@ MLT_FN int light_sample_occluded(const SceneView* sc, SurfacePoint sp, const Lig
         ray.d = ls->wi;
         ray.tmax = MLT_INF;
     }
-    return scene_occluded(sc->nodes, sc->prims, sc->verts, sc->spheres, ray);
+    return scene_occluded(sc->nodes, sc->packs, sc->prims, sc->spheres, ray);
 }
 
 #endif // MLTEDIT_LIGHTS_H
