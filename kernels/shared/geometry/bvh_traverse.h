@@ -34,15 +34,17 @@
 // child is hit iff t_near[i] <= t_far[i]. Lane by lane the arithmetic of a scalar slab test.
 MLT_FN void bvh4_box_entries(const MLT_GLOBAL Bvh4Node* n, const PreparedRay* r, float tmax,
                              float* t_near, float* t_far) {
-    float4 tx0 = (vload4(0, n->lo_x) - r->o.x) * r->inv_d.x;
-    float4 tx1 = (vload4(0, n->hi_x) - r->o.x) * r->inv_d.x;
-    float4 ty0 = (vload4(0, n->lo_y) - r->o.y) * r->inv_d.y;
-    float4 ty1 = (vload4(0, n->hi_y) - r->o.y) * r->inv_d.y;
-    float4 tz0 = (vload4(0, n->lo_z) - r->o.z) * r->inv_d.z;
-    float4 tz1 = (vload4(0, n->hi_z) - r->o.z) * r->inv_d.z;
-    float4 tn = fmax(fmax(fmin(tx0, tx1), fmin(ty0, ty1)), fmax(fmin(tz0, tz1), 0.0f));
-    float4 tf = fmin(fmin(fmax(tx0, tx1), fmax(ty0, ty1)), fmin(fmax(tz0, tz1), tmax)) *
-                MLT_BOX_SLACK;
+    // The near and far planes of each axis by the sign of the ray's inverse direction: the
+    // values fmin and fmax of both would pick for a box with lo <= hi (every used slot).
+    const MLT_GLOBAL float* b = n->lo_x;
+    float4 tx0 = (vload4(0, b + r->near_x) - r->o.x) * r->inv_d.x;
+    float4 tx1 = (vload4(0, b + (r->near_x ^ 4)) - r->o.x) * r->inv_d.x;
+    float4 ty0 = (vload4(0, b + r->near_y) - r->o.y) * r->inv_d.y;
+    float4 ty1 = (vload4(0, b + (r->near_y ^ 4)) - r->o.y) * r->inv_d.y;
+    float4 tz0 = (vload4(0, b + r->near_z) - r->o.z) * r->inv_d.z;
+    float4 tz1 = (vload4(0, b + (r->near_z ^ 4)) - r->o.z) * r->inv_d.z;
+    float4 tn = fmax(fmax(tx0, ty0), fmax(tz0, 0.0f));
+    float4 tf = fmin(fmin(tx1, ty1), fmin(tz1, tmax)) * MLT_BOX_SLACK;
     vstore4(tn, 0, t_near);
     vstore4(tf, 0, t_far);
 }
