@@ -157,40 +157,34 @@ void check_invariants(const std::vector<BvhNode>& nodes, size_t num_prims) {
     CHECK(std::count(prim_seen.begin(), prim_seen.end(), 1) == long(num_prims));    // each once
 }
 
-// The lanes of one leaf's pack: each of its `count` primitives once, in order, a triangle's
-// vertices bit for bit, a sphere flagged with zero coordinates, padding a copy of a triangle lane
-// (or unused when the pack has none). Returns the number of faults.
-int check_pack(const SceneGeometry& g, const TriPack& pk, uint32_t count,
-               std::vector<int>& prim_seen) {
+// The lanes of one packed leaf slot (types.h, Bvh4Node): each of its primitives once, in
+// order, a triangle's vertices bit for bit, a sphere flagged with zero coordinates. Returns the
+// number of faults.
+int check_leaf_lanes(const SceneGeometry& g, uint32_t child, uint32_t count,
+                     std::vector<int>& prim_seen) {
     int bad = 0;
-    const uint32_t first = pk.prim[0] & ~MLT_PACK_SPHERE;
-    int first_triangle = -1;
-    for (uint32_t lane = 0; lane < 4; ++lane) {
-        if (lane >= count) {
-            if (first_triangle < 0) {
-                bad += pk.prim[lane] != MLT_PACK_UNUSED;
-                continue;
-            }
-            bad += pk.prim[lane] != pk.prim[first_triangle];
-            for (int c = 0; c < 3; ++c)
-                for (int k = 0; k < 3; ++k)
-                    bad += pk.p[c][k][lane] != pk.p[c][k][first_triangle];
-            continue;
-        }
-        const uint32_t index = pk.prim[lane] & ~MLT_PACK_SPHERE;
-        if (index != first + lane || index >= g.prims.size()) {
+    const uint32_t n = MLT_LEAF_COUNT(count), lane = MLT_LEAF_LANE(count);
+    if (n > 4 ? lane != 0 : lane + n > 4) return 1;
+    uint32_t first = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+        const size_t pack = child + (lane + i) / 4;
+        if (pack >= g.packs.size()) return bad + 1;
+        const TriPack& pk = g.packs[pack];
+        const uint32_t l = (lane + i) % 4;
+        const uint32_t index = pk.prim[l] & ~MLT_PACK_SPHERE;
+        if (i == 0) first = index;
+        if (pk.prim[l] == MLT_PACK_UNUSED || index != first + i || index >= g.prims.size()) {
             ++bad;
             continue;
         }
         ++prim_seen[index];
         const Primitive& prim = g.prims[index];
-        const bool sphere = (pk.prim[lane] & MLT_PACK_SPHERE) != 0;
+        const bool sphere = (pk.prim[l] & MLT_PACK_SPHERE) != 0;
         bad += sphere != (prim.kind == MLT_PRIM_SPHERE);
         const uint32_t v[3] = {prim.v0, prim.v1, prim.v2};
         for (int c = 0; c < 3; ++c)
             for (int k = 0; k < 3; ++k)
-                bad += pk.p[c][k][lane] != (sphere ? 0.0f : g.vertices[v[c]].p[k]);
-        if (!sphere && first_triangle < 0) first_triangle = (int)lane;
+                bad += pk.p[c][k][l] != (sphere ? 0.0f : g.vertices[v[c]].p[k]);
     }
     return bad;
 }
@@ -198,8 +192,8 @@ int check_pack(const SceneGeometry& g, const TriPack& pk, uint32_t count,
 // The 4-wide tree (bvh4.h): every primitive in exactly one leaf slot, every node reached once,
 // a child's slot boxes inside its parent's slot box, leaves of at most 4, depth within the
 // traversal stack's bound, unused slots flagged and zero-filled. With `g`, the nodes are its
-// packed ones (tri_packs.h): a leaf's primitives are its packs' lanes, which must hold their
-// triangles' vertices exactly, and its padding lanes copies of a triangle lane.
+// packed ones (tri_packs.h): a leaf's primitives are its lanes of its packs, which must hold
+// their triangles' vertices exactly.
 void check_invariants4(const std::vector<Bvh4Node>& nodes, size_t num_prims,
                        const SceneGeometry* g = nullptr) {
     REQUIRE(!nodes.empty());
@@ -227,15 +221,14 @@ void check_invariants4(const std::vector<Bvh4Node>& nodes, size_t num_prims,
             for (int k = 0; k < 3; ++k)
                 bad_boxes += !(lo[k] <= hi[k] && lo[k] >= item.lo[k] && hi[k] <= item.hi[k]);
             if (n.count[i] > 0) {
-                REQUIRE(n.count[i] <= 4);
+                REQUIRE(MLT_LEAF_COUNT(n.count[i]) <= 4);
                 if (!g) {
                     REQUIRE(size_t(n.child[i]) + n.count[i] <= num_prims);
                     for (uint32_t p = n.child[i]; p < n.child[i] + n.count[i]; ++p)
                         ++prim_seen[p];
                     continue;
                 }
-                REQUIRE(size_t(n.child[i]) < g->packs.size());
-                bad_packs += check_pack(*g, g->packs[n.child[i]], n.count[i], prim_seen);
+                bad_packs += check_leaf_lanes(*g, n.child[i], n.count[i], prim_seen);
                 continue;
             }
             const uint32_t c = n.child[i];
@@ -263,7 +256,9 @@ void check_leaf_bounds(const SceneGeometry& g) {
             if (n.count[slot] == MLT_BVH4_EMPTY || n.count[slot] == 0) continue;
             const float lo[3] = {n.lo_x[slot], n.lo_y[slot], n.lo_z[slot]};
             const float hi[3] = {n.hi_x[slot], n.hi_y[slot], n.hi_z[slot]};
-            for (uint32_t lane = 0; lane < n.count[slot]; ++lane) {
+            const uint32_t first_lane = MLT_LEAF_LANE(n.count[slot]);
+            for (uint32_t i = 0; i < MLT_LEAF_COUNT(n.count[slot]); ++i) {
+                const uint32_t lane = first_lane + i;
                 const TriPack& pk = g.packs[n.child[slot] + lane / 4];
                 const Primitive& p = g.prims[pk.prim[lane % 4] & ~MLT_PACK_SPHERE];
                 for (int k = 0; k < 3; ++k) {

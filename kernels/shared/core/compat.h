@@ -20,6 +20,7 @@
 #define MLT_INF INFINITY
 #define MLT_ASSERT(c)
 #define MLT_SPLAT4(s) ((float4)(s)) // a float4 of four equal lanes
+#define MLT_LANES4 ((float4)(0.0f, 1.0f, 2.0f, 3.0f)) // each lane's index
 
 #else
 // ----------------------------------------------------------------------------- C++17 host
@@ -35,6 +36,7 @@
 #define MLT_INF std::numeric_limits<float>::infinity()
 #define MLT_ASSERT(c) assert(c)
 #define MLT_SPLAT4(s) splat4(s)
+#define MLT_LANES4 (float4{0.0f, 1.0f, 2.0f, 3.0f})
 
 typedef uint32_t uint;
 typedef uint64_t ulong;

@@ -22,11 +22,17 @@
 // test in float4 arithmetic prices all four (issue 12: PoCL does not vectorise across work-items,
 // so the SIMD lanes have to come from within one ray's work). Slot i is
 //   interior:  count[i] == 0, child[i] the index of its node;
-//   leaf:      count[i] > 0 primitives, in the TriPacks [child[i], child[i] + ceil(count[i] / 4))
-//              (below; host/upload/tri_packs.h), lanes in the order of the reordered array;
+//   leaf:      count[i] > 0: MLT_LEAF_COUNT(count[i]) primitives in TriPacks (below;
+//              host/upload/tri_packs.h) from child[i] on, from lane MLT_LEAF_LANE(count[i]) of
+//              the first, in the order of the reordered array. A leaf of up to 4 lies in one
+//              pack, which the node's other small leaves may share (their lanes are masked);
+//              a larger one starts at lane 0 of its own packs;
 //   unused:    count[i] == MLT_BVH4_EMPTY (its box is never tested: NaN or inverted boxes pass a
 //              slab test in some lanes, so emptiness is a flag, not a box).
 #define MLT_BVH4_EMPTY 0xFFFFFFFFu
+#define MLT_LEAF_COUNT(c) ((c)&0xFFFFu)
+#define MLT_LEAF_LANE(c) ((c) >> 16)
+#define MLT_LEAF(count, lane) ((count) | ((lane) << 16))
 typedef struct {
     float lo_x[4], hi_x[4];
     float lo_y[4], hi_y[4];
@@ -41,9 +47,9 @@ typedef struct {
 // hit is known. 160 bytes. prim[lane] is the lane's index into the primitive array:
 //   a triangle:  its index;
 //   a sphere:    its index | MLT_PACK_SPHERE, its p all zero (a degenerate triangle never hits);
-//   padding:     past the leaf's count, a copy of the pack's first triangle lane (it ties with
-//                that lane and loses the tie, so it never reports), or all zero and
-//                MLT_PACK_UNUSED in a pack without triangles.
+//   padding:     lanes no leaf uses: a copy of the pack's first triangle lane (masked off, but
+//                a degenerate lane would send the whole pack through the exact edge test), or
+//                all zero and MLT_PACK_UNUSED in a pack without triangles.
 #define MLT_PACK_SPHERE 0x80000000u
 #define MLT_PACK_UNUSED 0xFFFFFFFFu
 typedef struct {

@@ -97,10 +97,12 @@ MLT_FN int bvh_traverse(const MLT_GLOBAL Bvh4Node* nodes, const MLT_GLOBAL TriPa
                 continue;
             }
         } else {
-            // A leaf: `count` primitives in the packs from `child` on, four to a pack.
-            for (uint k = 0u; k < count; k += 4u) {
-                if (intersect_pack(packs + child + k / 4u, prims, spheres, &r, tmax, any_hit,
-                                   hit)) {
+            // A leaf: its primitives in the packs from `child` on (types.h, Bvh4Node).
+            uint n = MLT_LEAF_COUNT(count), lane = MLT_LEAF_LANE(count);
+            for (uint k = 0u; k < n; k += 4u) {
+                uint end = lane + n - k < 4u ? lane + n - k : 4u;
+                if (intersect_pack(packs + child + k / 4u, prims, spheres, &r, lane, end, tmax,
+                                   any_hit, hit)) {
                     if (any_hit) return 1;
                     tmax = hit->t;
                     found = 1;

@@ -198,15 +198,16 @@ MLT_FN int intersect_primitive(const MLT_GLOBAL Primitive* prims, const MLT_GLOB
     return 1;
 }
 
-// The closest hit with 0 < t < tmax among a TriPack's primitives (types.h), or with any_hit != 0
-// the first found; fills *hit and returns 1. The four triangles are tested at once, each lane by
-// intersect_triangle's arithmetic in the same order, so a lane's t and barycentrics are the bits
-// intersect_triangle gives for its triangle (tests/test_bvh.cpp compares them). Ties go to the
-// lowest lane, as a loop over the leaf's primitives in order gives them; a sphere lane is tested
-// after the triangles, so a sphere and a triangle at exactly the same t resolve to the triangle.
+// The closest hit with 0 < t < tmax among lanes [lane_first, lane_end) of a TriPack (types.h),
+// or with any_hit != 0 the first found; fills *hit and returns 1. The four triangles are tested at
+// once, each lane by intersect_triangle's arithmetic in the same order, so a lane's t and
+// barycentrics are the bits intersect_triangle gives for its triangle (tests/test_bvh.cpp compares
+// them). Ties go to the lowest lane, as a loop over the leaf's primitives in order gives them; a
+// sphere lane is tested after the triangles, so a sphere and a triangle at exactly the same t
+// resolve to the triangle.
 MLT_FN int intersect_pack(const MLT_GLOBAL TriPack* pk, const MLT_GLOBAL Primitive* prims,
-                          const MLT_GLOBAL Sphere* spheres, const PreparedRay* r, float tmax,
-                          int any_hit, Hit* hit) {
+                          const MLT_GLOBAL Sphere* spheres, const PreparedRay* r, uint lane_first,
+                          uint lane_end, float tmax, int any_hit, Hit* hit) {
 #ifdef __OPENCL_C_VERSION__
 #pragma OPENCL FP_CONTRACT OFF // as in intersect_triangle: watertightness
 #endif
@@ -239,8 +240,12 @@ MLT_FN int intersect_pack(const MLT_GLOBAL TriPack* pk, const MLT_GLOBAL Primiti
         (det_pos & islessequal(t_scaled, zero)) | (~det_pos & isgreaterequal(t_scaled, zero));
     float4 inv_det = 1.0f / det;
     float4 t = t_scaled * inv_det;
-    int4 hits =
-        ~outside & ~isequal(det, zero) & ~behind & isgreater(t, zero) & isless(t, MLT_SPLAT4(tmax));
+    // The leaf's lanes: the others belong to other leaves of the node, or pad the pack.
+    const float4 lane = MLT_LANES4;
+    int4 mine = isgreaterequal(lane, MLT_SPLAT4((float)lane_first)) &
+                isless(lane, MLT_SPLAT4((float)lane_end));
+    int4 hits = mine & ~outside & ~isequal(det, zero) & ~behind & isgreater(t, zero) &
+                isless(t, MLT_SPLAT4(tmax));
     int found = 0;
     if (any(hits)) {
         if (any_hit) return 1;
@@ -260,9 +265,9 @@ MLT_FN int intersect_pack(const MLT_GLOBAL TriPack* pk, const MLT_GLOBAL Primiti
     }
     // A lane's top bit marks a sphere (or a pack without triangles): rare, so one test skips it.
     if (any(vload4(0, (const MLT_GLOBAL int*)pk->prim))) {
-        for (int i = 0; i < 4; ++i) {
+        for (uint i = lane_first; i < lane_end; ++i) {
             uint index = pk->prim[i];
-            if (index == MLT_PACK_UNUSED || !(index & MLT_PACK_SPHERE)) continue;
+            if (!(index & MLT_PACK_SPHERE)) continue; // a leaf's lanes hold no padding
             index &= ~MLT_PACK_SPHERE;
             float ts;
             if (!intersect_sphere(r, spheres + prims[index].v0, tmax, &ts)) continue;
