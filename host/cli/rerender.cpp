@@ -57,6 +57,10 @@ void add_rerender_options(CLI::App& sub, RerenderCli& c) {
                    "Ours: step 2's pixel factor adds K x the source's standard error to Y|D~| "
                    "(default 0: off)")
         ->check(finite_number(true));
+    sub.add_option("--importance-relative", c.importance_relative,
+                   "Ours: step 2's pixel factor divided by the source's brightness Y(H) + K x its "
+                   "mean, so that noise is spent by relative error (default 0.5; 0: absolute)")
+        ->check(finite_number(true));
 }
 
 // N1 and N2 from --split and --spp (default 256, half and half), checked against the method.
@@ -109,6 +113,7 @@ RerenderOptions rerender_options(const RerenderCli& c, const RerenderMethodInfo&
     ro.nlm = c.nlm;
     ro.variance = c.variance == "per-sample" ? VarianceMode::PerSample : VarianceMode::Batch;
     ro.importance_noise = c.importance_noise;
+    ro.importance_relative = c.importance_relative;
     return ro;
 }
 

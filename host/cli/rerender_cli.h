@@ -22,6 +22,7 @@ struct RerenderCli {
     MltOptions mlt;
     NlmOptions nlm;
     double importance_noise = 0.0; // RerenderOptions::importance_noise
+    double importance_relative = 0.5; // RerenderOptions::importance_relative
 };
 
 // --edit, --source, --split, --method and the rest of rerender's own options.

@@ -15,11 +15,32 @@
 namespace mltedit {
 namespace {
 
+// The 3x3 box blur of a per-pixel field.
+std::vector<float> box_blur3(const std::vector<float>& v, int width, int height) {
+    std::vector<float> out(v.size());
+    for (int py = 0; py < height; ++py) {
+        for (int px = 0; px < width; ++px) {
+            double s = 0;
+            int n = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    int x = px + dx, yy = py + dy;
+                    if (x < 0 || yy < 0 || x >= width || yy >= height) continue;
+                    s += v[(size_t)yy * width + x];
+                    ++n;
+                }
+            out[(size_t)py * width + px] = (float)(s / n);
+        }
+    }
+    return out;
+}
+
 // The step-2 importance factor per pixel (ALGORITHM.md §4): a 3x3 box blur of Y(|D|) (plus
 // `noise` x sqrt(Y(Var<H>_M)), RerenderOptions::importance_noise) plus
-// eps = max(0.01 mean, 1e-3 mean Y(H_M)).
+// eps = max(0.01 mean, 1e-3 mean Y(H_M)); with relative = k > 0, divided by the 3x3 blur of
+// Y(H_M) plus k mean Y(H_M) (RerenderOptions::importance_relative says why).
 std::vector<float> step2_importance(const RgbImage& difference, const SourceImage& source,
-                                    double noise) {
+                                    double noise, double relative) {
     const int width = difference.width, height = difference.height;
     const size_t pixels = difference.pixels();
     std::vector<float> y(pixels), blurred(pixels);
@@ -52,6 +73,16 @@ std::vector<float> step2_importance(const RgbImage& difference, const SourceImag
     if (!(eps > 0)) eps = 1e-6f; // a black source and no difference: any positive floor will do
     for (float& v : blurred)
         v += eps;
+    if (relative > 0) {
+        std::vector<float> h(pixels);
+        for (size_t p = 0; p < pixels; ++p)
+            h[p] = std::max(0.0f, pixel_luminance(source.rgb, p));
+        const std::vector<float> h_blurred = box_blur3(h, width, height);
+        const double floor = relative * mean_h;
+        if (floor > 0)
+            for (size_t p = 0; p < pixels; ++p)
+                blurred[p] = (float)(blurred[p] / (h_blurred[p] + floor));
+    }
     return blurred;
 }
 
@@ -163,10 +194,10 @@ RerenderOutput rerender_ours(const RerenderInput& in, const RerenderOptions& o) 
         cv = control_variate(in, o, out); // F^CV = H_M + <D>_N1
     }
     // Q's pixel factor from D~; where nothing differs anywhere step 1 looked (b1 = 0), Q = Q0.
-    const std::vector<float> importance = cv.any_difference
-                                              ? step2_importance(out.difference, in.source,
-                                                                 o.importance_noise)
-                                              : std::vector<float>(out.cv.pixels(), 1.0f);
+    const std::vector<float> importance =
+        cv.any_difference
+            ? step2_importance(out.difference, in.source, o.importance_noise, o.importance_relative)
+            : std::vector<float>(out.cv.pixels(), 1.0f);
     if (!(o.n2 > 0)) {
         cv_alone(in, cv, importance, out);
         return out;

@@ -49,6 +49,17 @@ struct RerenderOptions {
     // and large steps (README "Chains", step 2's importance: 8 seeds, relMSE higher on five of
     // the seven bench cases, by up to 9 %, and with a 512-spp source too).
     double importance_noise = 0.0;
+    // Ours: step 2's pixel factor is divided by the source's brightness, Y(H_M) (3x3 blurred)
+    // plus this times its mean; 0 keeps ALGORITHM.md §4's absolute factor Y|D~| + eps. Why: the
+    // factor spends step 2's mutations where the change is large, which minimises the squared
+    // error; a viewer, and relMSE = mean(err^2 / (ref^2 + eps)), weights pixel j's squared error
+    // by about 1 / Y_j^2, and the density that minimises a weighted sum of variances
+    // sum_j w_j s_j^2 / n_j is n_j ~ sqrt(w_j) s_j: the absolute one times sqrt(w_j) ~ 1 / Y_j.
+    // The floor (k mean Y) keeps dark pixels from taking the whole chain: with 0.1, two of 8
+    // veach-mis seeds read 1.6x the median relMSE (its black background). Any frozen positive
+    // factor keeps step 2 unbiased. 0.5 by default since 2026-12-22 (README "Chains", step 2's
+    // importance: relMSE 0.3 - 8.8 % lower on all seven bench cases, 8 seeds).
+    double importance_relative = 0.5;
     // Russian roulette in rjn16's independent samples (the chains' is mlt.russian_roulette).
     bool rr_paths = true;
     // A time budget, snapshots or cancellation (host/render/sampling_control.h) for the whole
