@@ -134,6 +134,19 @@ TEST_CASE("numeric options out of range say the range in a line", "[cli]") {
     test::CliResult r = test::run_mltedit("diff " + kBox + " " + kBox + " --region-threshold nan");
     CHECK(r.status != 0);
     CHECK_THAT(r.output, Catch::Contains("expected a finite number above 0, got 'nan'"));
+    // Step 2's relative factor: 0 turns it off, a negative or NaN floor is refused.
+    for (const std::string bad : {"nan", "-0.5"}) {
+        test::CliResult ri = test::run_mltedit(
+            "rerender " + kBox +
+            " --edit " MLTEDIT_SOURCE_DIR
+            "/scenes/cornell-box/edits/tallbox-gold.pbrt --resolution 8x8 --importance-relative " +
+            bad + " -o " + dir.str("x.exr"));
+        INFO(ri.output);
+        CHECK(ri.status != 0);
+        CHECK_THAT(ri.output, Catch::Contains("--importance-relative: expected a finite number of "
+                                              "0 or more, got '" +
+                                              bad + "'"));
+    }
     CHECK(fs::is_empty(dir.path()));
 }
 

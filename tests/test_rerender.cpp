@@ -310,6 +310,14 @@ TEST_CASE("rerender runs every method end to end and N2 = 0 gives CV alone", "[r
     REQUIRE(r.status == 0);
     Image ps = read_exr(dir.str("ps.exr")), batch = read_exr(dir.str("ours.exr"));
     CHECK(ps.metadata.at("mltedit:variance") == "per-sample");
+    // Step 2's pixel factor is recorded; 0 (ALGORITHM.md §4's absolute factor) is another image.
+    CHECK(batch.metadata.at("mltedit:importance_relative") == "0.5");
+    r = test::run_mltedit(base + "--importance-relative 0 -o " + dir.str("abs.exr"));
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    Image absolute = read_exr(dir.str("abs.exr"));
+    CHECK(absolute.metadata.at("mltedit:importance_relative") == "0");
+    CHECK(absolute.find_layer("")->rgb != batch.find_layer("")->rgb);
     CHECK(ps.find_layer("variance")->rgb != batch.find_layer("variance")->rgb);
     for (float v : ps.find_layer("variance")->rgb)
         CHECK(std::isfinite(v));

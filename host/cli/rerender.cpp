@@ -189,6 +189,10 @@ void add_run_metadata(const RerenderCli& c, double n1, double n2, const EditedSc
     md["mltedit:variance"] = c.variance;
     md["mltedit:seed"] = std::to_string(c.common.seed);
     md["mltedit:split"] = fmt::format("{}:{}", n1, n2);
+    if (c.method == "ours") { // step 2's pixel factor (RerenderOptions), to reproduce the render
+        md["mltedit:importance_relative"] = fmt::format("{}", c.importance_relative);
+        md["mltedit:importance_noise"] = fmt::format("{}", c.importance_noise);
+    }
     md["mltedit:scene"] = e.s.path;
     md["mltedit:edit"] = c.edit;
     md["mltedit:device"] = device.description();
