@@ -1,8 +1,9 @@
 // test_bvh.cpp: the BVH builder's invariants, and BVH queries checked against brute force.
 //
-// The brute-force reference loops over every primitive with the very intersection functions the
-// traversal uses, so any difference is the BVH's fault: a box that rejected a hit, a wrong order,
-// a lost primitive.
+// The brute-force reference loops over every primitive with the scalar intersection functions
+// (intersect_primitive), whose arithmetic the traversal's packed test repeats lane by lane, so
+// any difference is the BVH's or the packing's fault: a box that rejected a hit, a wrong order, a
+// lost primitive, a lane that rounds otherwise.
 #include "host/upload/bvh.h"
 #include "host/upload/bvh4.h"
 #include "host/upload/geometry.h"

@@ -43,29 +43,17 @@ std::vector<float> step2_importance(const RgbImage& difference, const SourceImag
                                     double noise, double relative) {
     const int width = difference.width, height = difference.height;
     const size_t pixels = difference.pixels();
-    std::vector<float> y(pixels), blurred(pixels);
+    std::vector<float> y(pixels);
     for (size_t p = 0; p < pixels; ++p) {
         y[p] = pixel_abs_luminance(difference.rgb, p);
         if (noise > 0 && !source.variance.empty())
             y[p] += (float)(noise * std::sqrt(std::max(0.0f, pixel_luminance(source.variance, p))));
     }
+    std::vector<float> blurred = box_blur3(y, width, height);
     double mean_blur = 0, mean_h = 0;
-    for (int py = 0; py < height; ++py) {
-        for (int px = 0; px < width; ++px) {
-            double s = 0;
-            int n = 0;
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    int x = px + dx, yy = py + dy;
-                    if (x < 0 || yy < 0 || x >= width || yy >= height) continue;
-                    s += y[(size_t)yy * width + x];
-                    ++n;
-                }
-            size_t p = (size_t)py * width + px;
-            blurred[p] = (float)(s / n);
-            mean_blur += blurred[p];
-            mean_h += pixel_luminance(source.rgb, p);
-        }
+    for (size_t p = 0; p < pixels; ++p) {
+        mean_blur += blurred[p];
+        mean_h += pixel_luminance(source.rgb, p);
     }
     mean_blur /= (double)pixels;
     mean_h /= (double)pixels;
