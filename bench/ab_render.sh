@@ -4,7 +4,9 @@
 #   OLD=../base/build/mltedit NEW=build/mltedit bench/ab_render.sh [ROUNDS]
 #
 # Each round renders every case with OLD (as it is), NEW --rr off and NEW --rr on, one after the
-# other, and keeps `mltedit render`'s own "M paths/s" (render time only). Prints the medians over
+# other, in the reverse order every second round (ABBA: this VM's speed drifts within minutes, and
+# a fixed order put the drift into the ratios, +15 to +25 % for a change measured +6 to +11 % so),
+# and keeps `mltedit render`'s own "M paths/s" (render time only). Prints the medians over
 # ROUNDS (default 3) and the ratios to OLD. The terrain case is written by bench/gen_mesh.py into a
 # temporary folder. This is how bench/results/throughput-issue12.md was measured (OLD = main
 # before issue 12, which has no --rr).
@@ -26,7 +28,8 @@ declare -A CASES=(
 ORDER="cornell veach coffee5 coffee17 terrain"
 for i in $(seq "$N"); do
   for c in $ORDER; do
-    for v in old off on; do
+    variants="old off on"; [ $((i % 2)) = 0 ] && variants="on off old"
+    for v in $variants; do
       if [ $v = old ]; then cmd="$OLD render ${CASES[$c]}"; else cmd="$NEW render ${CASES[$c]} --rr $v"; fi
       r=$($cmd -o "$TMP/out.exr" 2>&1 | grep -o "[0-9.]* M paths/s" | cut -d' ' -f1)
       echo "$c $v $r" >> "$TMP/runs.txt"
