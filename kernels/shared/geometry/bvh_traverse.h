@@ -1,10 +1,12 @@
 // bvh_traverse.h: closest-hit and any-hit queries over the 4-wide BVH of types.h (Bvh4Node).
 //
-// One traversal serves both queries (the any_hit flag is a constant at each call site, so the
-// compiler folds it away). At an interior node one float4 slab test gives the entry and exit
-// distances of all four children; the children hit are sorted by entry distance, the nearest is
-// visited next and the others are pushed, farthest first, on a fixed-size private stack with
-// their entry distance, so a deferred child is skipped once a closer hit is known. No recursion.
+// One traversal serves both queries (the any_hit flag is a constant at each call site; PoCL does
+// not inline it, so there it is a run-time branch: bench/results/throughput-issue12.md, where an
+// any-hit path without the sort measured no consistent gain). At an interior node one float4
+// slab test gives the entry and exit distances of all four children; the children hit are sorted
+// by entry distance, the nearest is visited next and the others are pushed, farthest first, on a
+// fixed-size private stack with their entry distance, so a deferred child is skipped once a
+// closer hit is known. No recursion.
 //
 // Why 4-wide: on PoCL each work-item runs its own divergent loop, which PoCL does not vectorise
 // across work-items (bench/README.md, "where the time goes"), so the box tests were scalar and

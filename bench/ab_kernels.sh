@@ -1,0 +1,51 @@
+#!/bin/bash
+# bench/ab_kernels.sh: two copies of kernels/ under one build, path-tracing throughput interleaved
+# in one sitting, medians and rounds won.
+#
+#   A=/tmp/a/kernels B=kernels bench/ab_kernels.sh [ROUNDS]
+#
+# One binary serves both: the kernels are read from the folder in MLTEDIT_KERNEL_DIR instead of
+# the embedded copy (host/cl/kernel_sources.cpp), so only the kernel change differs. Each round
+# runs bench_pathtrace --repeat 3 (16 spp, maxdepth 5, roulette off) on the Cornell box,
+# veach-mis and coffee with A, then B, in the reverse order every second round (ABBA: this VM's
+# speed drifts within minutes). Prints per case the median paths/s of each, B / A and the rounds
+# B won. BUILD (default build) holds bench_pathtrace; SCENES_DIR the shared scenes.
+set -euo pipefail
+N=${1:-4}
+HERE=$(cd "$(dirname "$0")" && pwd)
+SH=${SCENES_DIR:-$HERE/../../shared/scenes}
+BENCH=${BUILD:-$HERE/../build}/bench_pathtrace
+A=${A:?set A to a kernels folder}
+B=${B:?set B to a kernels folder}
+declare -A CASES=(
+ [cornell]="$SH/cornell-box/scene-v4.pbrt --resolution 256x256"
+ [veach]="$SH/veach-mis/scene-v4.pbrt --resolution 320x180"
+ [coffee]="$SH/coffee/scene-v4.pbrt --lenient --resolution 200x250")
+ORDER="cornell veach coffee"
+RUNS=$(mktemp)
+trap 'rm -f "$RUNS"' EXIT
+for i in $(seq "$N"); do
+  variants="A B"; [ $((i % 2)) = 0 ] && variants="B A"
+  for v in $variants; do
+    dir=$A; [ $v = B ] && dir=$B
+    for c in $ORDER; do
+      r=$(MLTEDIT_KERNEL_DIR=$dir "$BENCH" ${CASES[$c]} --spp 16 --maxdepth 5 --repeat 3 \
+            --rr off | grep -o 'paths_per_s=[^ ]*' | cut -d= -f2)
+      echo "$i $c $v $r" | tee -a "$RUNS"
+    done
+  done
+done
+python3 - "$RUNS" $ORDER <<'PY'
+import collections, statistics, sys
+runs = collections.defaultdict(dict)
+for line in open(sys.argv[1]):
+    i, c, v, r = line.split()
+    runs[(c, i)][v] = float(r)
+for c in sys.argv[2:]:
+    pairs = [r for (case, _), r in runs.items() if case == c and len(r) == 2]
+    a = statistics.median(p["A"] for p in pairs)
+    b = statistics.median(p["B"] for p in pairs)
+    won = sum(p["B"] > p["A"] for p in pairs)
+    print(f"{c}: A {a / 1e6:.3f} M paths/s, B {b / 1e6:.3f}, B / A {b / a:.3f}, "
+          f"B won {won} of {len(pairs)} rounds")
+PY
