@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <complex>
 #include <vector>
 
 using namespace mltedit::test;
@@ -75,6 +76,41 @@ TEST_CASE("Fresnel equations against closed forms") {
             }
         for (float c : {1.0f, 0.5f, 0.01f, 0.0f})
             CHECK(fr_complex(c, 0.0f, 1.0f) == Approx(1.0f).epsilon(1e-6));
+    }
+    SECTION(
+        "conductor: the real form agrees with pbrt-v4's complex FrComplex in double precision") {
+        // pbrt-v4's FrComplex, in std::complex<double>: sin^2 t = sin^2 i / e^2, then the
+        // complex moduli of r_parallel and r_perp.
+        auto fr_complex_ref = [](double c, double eta, double k) {
+            std::complex<double> e(eta, k);
+            std::complex<double> sin2_t = (1.0 - c * c) / (e * e);
+            std::complex<double> c_t = std::sqrt(1.0 - sin2_t);
+            std::complex<double> r_parl = (e * c - c_t) / (e * c + c_t);
+            std::complex<double> r_perp = (c - e * c_t) / (c + e * c_t);
+            return 0.5 * (std::norm(r_parl) + std::norm(r_perp));
+        };
+        double worst = 0;
+        for (float eta : {0.03f, 0.143f, 0.2f, 0.27f, 0.6f, 0.95f, 1.0f, 1.05f, 1.5f, 2.5f, 4.0f})
+            for (float k : {0.0f, 1e-3f, 0.1f, 0.5f, 1.6f, 2.4f, 3.98f, 8.0f})
+                for (int i = 0; i <= 64; ++i) {
+                    float c = (float)i / 64.0f;
+                    if (eta == 1.0f && k == 0.0f && c == 0.0f) continue; // no interface: 0 / 0
+                    double ref = fr_complex_ref(c, eta, k);
+                    float3 rgb =
+                        fr_complex_rgb(c, make_float3(eta, eta, eta), make_float3(k, k, k));
+                    INFO("eta " << eta << " k " << k << " cos " << c << " ref " << ref);
+                    REQUIRE(std::isfinite(rgb.x));
+                    CHECK(std::fabs(rgb.x - ref) <= 1e-6 + 2e-6 * ref);
+                    CHECK(rgb.x == rgb.y); // every lane computes alike
+                    CHECK(rgb.x == rgb.z);
+                    if (ref >= 1e-3) worst = std::fmax(worst, std::fabs(rgb.x - ref) / ref);
+                }
+        INFO("worst relative error where F >= 1e-3: " << worst);
+        // Float rounding through the cancellations near the Brewster angle: 1.9e-5 measured on
+        // this grid, where the complex form in float (the kernels' before) reached 1.5e-5.
+        CHECK(worst < 3e-5);
+        CHECK(fr_complex(1.0f, 0.0f, 0.0f) == 1.0f); // eta + i k == 0
+        CHECK(fr_complex(0.0f, 1.0f, 0.0f) == 0.0f); // no interface at grazing
     }
 }
 

@@ -77,70 +77,49 @@ MLT_FN float fr_dielectric_hemispherical(float eta) {
     return xc + sum / (3.0f * (float)n);
 }
 
-// ------------------------------------------------------------------ complex arithmetic (FrComplex)
-// OpenCL C reserves the word "complex", hence the prefix.
-typedef struct {
-    float re, im;
-} CplxF;
-
-MLT_FN CplxF cplx(float re, float im) {
-    CplxF z;
-    z.re = re;
-    z.im = im;
-    return z;
-}
-MLT_FN CplxF cplx_add(CplxF a, CplxF b) {
-    return cplx(a.re + b.re, a.im + b.im);
-}
-MLT_FN CplxF cplx_sub(CplxF a, CplxF b) {
-    return cplx(a.re - b.re, a.im - b.im);
-}
-MLT_FN CplxF cplx_mul(CplxF a, CplxF b) {
-    return cplx(a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re);
-}
-MLT_FN CplxF cplx_scale(CplxF a, float s) {
-    return cplx(a.re * s, a.im * s);
-}
-MLT_FN float cplx_norm(CplxF a) {
-    return a.re * a.re + a.im * a.im;
-} // |a|^2
-// a / b; 0 when b == 0, so that the degenerate limits below stay finite (see fr_complex).
-MLT_FN CplxF cplx_div(CplxF a, CplxF b) {
-    float d = cplx_norm(b);
-    if (d == 0.0f) return cplx(0.0f, 0.0f);
-    return cplx((a.re * b.re + a.im * b.im) / d, (a.im * b.re - a.re * b.im) / d);
-}
-// Principal square root (non-negative real part), stable for either sign of the real part.
-MLT_FN CplxF cplx_sqrt(CplxF z) {
-    float n = sqrt(cplx_norm(z));
-    if (n == 0.0f) return cplx(0.0f, 0.0f);
-    float t1 = sqrt(0.5f * (n + fabs(z.re)));
-    float t2 = 0.5f * z.im / t1;
-    if (z.re >= 0.0f) return cplx(t1, t2);
-    return cplx(fabs(t2), z.im >= 0.0f ? t1 : -t1);
-}
-
-// Fresnel reflectance of a conductor with complex relative IOR eta + i k; cos_theta_i is clamped
-// to [0, 1] (conductors are opaque: light only arrives from outside). The two degenerate inputs
-// stay finite: eta + i k == 0 gives 1 (the limit for |eta + i k| -> 0) and eta == 1, k == 0 at
-// exact grazing gives 0 (no interface) instead of 0 / 0.
-MLT_FN float fr_complex(float cos_theta_i, float eta, float k) {
-    float c_i = clamp(cos_theta_i, 0.0f, 1.0f);
-    CplxF e = cplx(eta, k);
-    CplxF sin2_t = cplx_div(cplx(1.0f - c_i * c_i, 0.0f), cplx_mul(e, e));
-    CplxF c_t = cplx_sqrt(cplx_sub(cplx(1.0f, 0.0f), sin2_t));
-    CplxF e_ci = cplx_scale(e, c_i);
-    CplxF r_parl = cplx_div(cplx_sub(e_ci, c_t), cplx_add(e_ci, c_t));
-    CplxF e_ct = cplx_mul(e, c_t);
-    CplxF ci = cplx(c_i, 0.0f);
-    CplxF r_perp = cplx_div(cplx_sub(ci, e_ct), cplx_add(ci, e_ct));
-    return 0.5f * (cplx_norm(r_parl) + cplx_norm(r_perp));
-}
-
-// fr_complex per RGB channel.
+// ------------------------------------------------------------------ conductors (FrComplex)
+// Fresnel reflectance of a conductor with complex relative IOR eta + i k, per RGB channel in one
+// vector: pbrt-v4's FrComplex evaluated in real arithmetic (the form of pbrt-v3's FrConductor,
+// after Lagarde, "Memo on Fresnel equations", 2013). With s^2 = 1 - c^2 and
+//   t0 = eta^2 - k^2 - s^2,   a^2 + b^2 = sqrt(t0^2 + 4 eta^2 k^2),   a^2 = (a^2 + b^2 + t0) / 2,
+//   R_s = (a^2 + b^2 + c^2 - 2 a c) / (a^2 + b^2 + c^2 + 2 a c),
+//   R_p = R_s (c^2 (a^2 + b^2) + s^4 - 2 a c s^2) / (c^2 (a^2 + b^2) + s^4 + 2 a c s^2),
+//   F = (R_s + R_p) / 2.
+// Why not complex arithmetic: that form took seven divisions and two square roots per channel,
+// one channel at a time, and was 8 % of bench_mlt's samples on veach-mis (its plates are
+// conductors); this is two square roots and three divisions for all three channels
+// (bench/results/throughput-issue12.md, 2026-12-25 later).
+// a^2 + b^2 + t0 cancels where t0 < 0 (small eta, large k: most metals), so it is formed as
+// 2 max(t0, 0) + 4 eta^2 k^2 / (a^2 + b^2 + |t0|), a sum of non-negative terms either way.
+// cos_theta_i is clamped to [0, 1] (conductors are opaque: light only arrives from outside). The
+// two degenerate inputs stay finite: eta + i k == 0 gives 1 (the limit for |eta + i k| -> 0) and
+// eta == 1, k == 0 at exact grazing gives 0 (no interface) instead of 0 / 0.
 MLT_FN float3 fr_complex_rgb(float cos_theta_i, float3 eta, float3 k) {
-    return make_float3(fr_complex(cos_theta_i, eta.x, k.x), fr_complex(cos_theta_i, eta.y, k.y),
-                       fr_complex(cos_theta_i, eta.z, k.z));
+    const float tiny = 1.17549435e-38f; // FLT_MIN: only ever divides a zero numerator
+    float c = clamp(cos_theta_i, 0.0f, 1.0f);
+    float c2 = c * c, s2 = 1.0f - c2;
+    float3 zero = make_float3(0.0f, 0.0f, 0.0f);
+    float3 eta2 = eta * eta;
+    float3 four_e2k2 = 4.0f * eta2 * (k * k);
+    float3 t0 = eta2 - k * k - make_float3(s2, s2, s2);
+    float3 a2b2 = sqrt(t0 * t0 + four_e2k2);
+    float3 p = a2b2 + fabs(t0);
+    float3 a =
+        sqrt(0.5f * (2.0f * fmax(t0, zero) + four_e2k2 / fmax(p, make_float3(tiny, tiny, tiny))));
+    float3 t1 = a2b2 + make_float3(c2, c2, c2);
+    float3 t2 = (2.0f * c) * a;
+    float3 rs = (t1 - t2) / fmax(t1 + t2, make_float3(tiny, tiny, tiny));
+    float3 t3 = c2 * a2b2 + make_float3(s2 * s2, s2 * s2, s2 * s2);
+    float3 t4 = s2 * t2;
+    // R_p / R_s = 1 - 2 t4 / (t3 + t4): 1 where both vanish (eta + i k == 0 at normal incidence).
+    float3 rp = rs * (make_float3(1.0f, 1.0f, 1.0f) -
+                      2.0f * t4 / fmax(t3 + t4, make_float3(tiny, tiny, tiny)));
+    return 0.5f * (rs + rp);
+}
+
+// One channel of fr_complex_rgb.
+MLT_FN float fr_complex(float cos_theta_i, float eta, float k) {
+    return fr_complex_rgb(cos_theta_i, make_float3(eta, eta, eta), make_float3(k, k, k)).x;
 }
 
 #endif // MLTEDIT_FRESNEL_H
