@@ -12,7 +12,9 @@ For each case (scene, edit, resolution, maxdepth): H_M and the reference T by pa
 in --cache with the commands that made them. Then per seed: pssmlt and path tracing of T, rjn16,
 rjn16-mlt at --spp, ours at half and half, and the split sweep. Metrics: RMSE x 10^2 with the
 reference's noise removed, relMSE, RMSE inside the edited region (mean +- std over seeds), wall
-time per stage, and each method's RMSE extrapolated to the wall time ours took (equal time).
+time per stage, and each method's RMSE extrapolated to the wall time ours took (equal time). The
+methods render in turn seed by seed (the order reversed every second seed), so a drift of the
+machine's speed hits them alike, and the times are medians over the seeds.
 
 --quick runs the Cornell-box gold edit at 64x64 on the committed references of bench/refs/ (see
 its README) and exits 1 unless ours' RMSE is below 0.9 x the best of --baselines (default pssmlt,
@@ -23,6 +25,7 @@ figures). With --baselines that leave rjn16 out, ours / rjn16 is bounded by --qu
 import json
 import os
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -43,12 +46,14 @@ def splits(spp):
 def run_case(m, refs, case, spp, seeds, methods, sweep, tmp, keep):
     """Renders every method and seed of one case; returns {method: [per-seed figures]}."""
     H, R, D = refs.source(case), refs.target(case), refs.difference(case)
-    runs = {}
     todo = list(methods) + [f"ours {s}" for s in (splits(spp) if sweep else [])
                             if s != f"{spp // 2}:{spp - spp // 2}"]
-    for method in todo:
-        runs[method] = []
-        for seed in range(1, seeds + 1):
+    runs = {method: [] for method in todo}
+    # Seed by seed, every method in turn, the order reversed every second seed: this VM's speed
+    # drifts within minutes, so methods timed minutes apart (all seeds of one, then the next)
+    # compared the drift as much as the methods. The errors do not depend on the order.
+    for seed in range(1, seeds + 1):
+        for method in (todo if seed % 2 else todo[::-1]):
             out = os.path.join(tmp, f"{case.name}-{method.replace(' ', '-')}-{seed}.exr")
             runs[method].append(bl.measure(m, case, method, spp, H, R, seed, out, region=D,
                                            quiet=False))
@@ -56,6 +61,7 @@ def run_case(m, refs, case, spp, seeds, methods, sweep, tmp, keep):
                 shutil.copy(out.replace(".exr", ".png"),
                             os.path.join(keep, f"{case.name}-{method.replace(' ', '-')}.png"))
             os.remove(out)
+    for method in todo:
         print(f"quality: {case.name} {method}: RMSE x 10^2 "
               f"{100 * bl.mean_std([f['rmse'] for f in runs[method]])[0]:.4f}", file=sys.stderr)
     floor = m.diff(H, H)["noise"]
@@ -70,6 +76,8 @@ def summarise(case_result, spp):
         row = {}
         for key in ("rmse", "relmse", "region_rmse", "seconds"):
             row[key] = bl.mean_std([f.get(key) for f in figs])
+        # The median wall time: one slow run (a burst of load on the VM) moves the mean.
+        row["seconds_median"] = statistics.median(f["seconds"] for f in figs)
         # Each seed's figures too, in seed order: the outlier ratios (worst seed / median).
         row["per_seed"] = {k: [f.get(k) for f in figs] for k in ("relmse", "region_rmse", "seconds")}
         stages = {}
@@ -80,10 +88,11 @@ def summarise(case_result, spp):
         rows[method] = row
     ours = rows.get("ours")
     if ours:
-        t_ours = ours["seconds"][0]
+        t_ours = ours["seconds_median"]
         for method, row in rows.items():
             f = floor if method.split()[0] in bl.USES_SOURCE else 0.0
-            row["equal_time"] = bl.equal_time_rmse(row["rmse"][0], row["seconds"][0], t_ours, f)
+            row["equal_time"] = bl.equal_time_rmse(row["rmse"][0], row["seconds_median"], t_ours,
+                                                   f)
     return rows
 
 
@@ -133,7 +142,10 @@ def write_report(path, results, meta):
               f"- command: `{meta['command']}`",
               "- equal time: each method's RMSE extrapolated to the wall time ours took, "
               "sqrt(f² + (RMSE² − f²)·t/t_ours), f = the H_M floor for the methods that add H_M, "
-              "0 otherwise", ""]
+              "0 otherwise",
+              "- time s: each method's median wall time over the seeds; the methods render in turn "
+              "seed by seed, in the reverse order every second seed (the machine's speed drifts)",
+              ""]
     lines += table1(results) + table2(results, meta["spp"])
     lines += ["## References", "", f"Cached in `{meta['cache']}`, made by:", ""]
     lines += [f"    {c}" for c in meta["ref_commands"]]
@@ -164,7 +176,7 @@ def table1(results):
                 ratio_eq = f"{ours['equal_time'] / r['equal_time']:.2f}"
             eq = f"{100 * r['equal_time']:.4f}" if "equal_time" in r else "-"
             lines.append(bl.table_row(method, fmt(r["rmse"]), fmt(r["relmse"], 1000, 3),
-                                      fmt(r["region_rmse"]), f"{r['seconds'][0]:.2f}", stages,
+                                      fmt(r["region_rmse"]), f"{r['seconds_median']:.2f}", stages,
                                       ratio, eq, ratio_eq))
         lines.append("")
     return lines
