@@ -8,7 +8,7 @@
 namespace mltedit {
 
 // Bytes of host memory one triangle costs from parse to upload: its SceneDesc copy (positions,
-// normals, uvs, indices), the primitive table, the BVH build and its 4-wide collapse, and the
+// normals, uvs, indices), the primitive table, the BVH build and its 8-wide collapse, and the
 // CPU device's copy of the buffers. Measured: a 999 698-triangle PLY (bench/gen_mesh.py) peaks
 // at 274 MB resident, about 210 bytes per triangle over the empty scene's; rounded up.
 constexpr unsigned long long kHostBytesPerTriangle = 256;

@@ -5,7 +5,7 @@
 // any difference is the BVH's or the packing's fault: a box that rejected a hit, a wrong order, a
 // lost primitive, a lane that rounds otherwise.
 #include "host/upload/bvh.h"
-#include "host/upload/bvh4.h"
+#include "host/upload/bvh8.h"
 #include "host/upload/geometry.h"
 #include "host/upload/scene_hash.h"
 
@@ -158,7 +158,7 @@ void check_invariants(const std::vector<BvhNode>& nodes, size_t num_prims) {
     CHECK(std::count(prim_seen.begin(), prim_seen.end(), 1) == long(num_prims));    // each once
 }
 
-// The lanes of one packed leaf slot (types.h, Bvh4Node): each of its primitives once, in
+// The lanes of one packed leaf slot (types.h, Bvh8Node): each of its primitives once, in
 // order, a triangle's vertices bit for bit, a sphere flagged with zero coordinates. Returns the
 // number of faults.
 int check_leaf_lanes(const SceneGeometry& g, uint32_t child, uint32_t count,
@@ -190,12 +190,12 @@ int check_leaf_lanes(const SceneGeometry& g, uint32_t child, uint32_t count,
     return bad;
 }
 
-// The 4-wide tree (bvh4.h): every primitive in exactly one leaf slot, every node reached once,
+// The 8-wide tree (bvh8.h): every primitive in exactly one leaf slot, every node reached once,
 // a child's slot boxes inside its parent's slot box, leaves of at most 4, depth within the
 // traversal stack's bound, unused slots flagged and zero-filled. With `g`, the nodes are its
 // packed ones (tri_packs.h): a leaf's primitives are its lanes of its packs, which must hold
 // their triangles' vertices exactly.
-void check_invariants4(const std::vector<Bvh4Node>& nodes, size_t num_prims,
+void check_invariants8(const std::vector<Bvh8Node>& nodes, size_t num_prims,
                        const SceneGeometry* g = nullptr) {
     REQUIRE(!nodes.empty());
     std::vector<int> prim_seen(num_prims, 0), node_seen(nodes.size(), 0);
@@ -210,10 +210,10 @@ void check_invariants4(const std::vector<Bvh4Node>& nodes, size_t num_prims,
     while (!stack.empty()) {
         Item item = stack.back();
         stack.pop_back();
-        const Bvh4Node& n = nodes[item.node];
+        const Bvh8Node& n = nodes[item.node];
         max_depth = std::max(max_depth, item.depth);
-        for (int i = 0; i < 4; ++i) {
-            if (n.count[i] == MLT_BVH4_EMPTY) {
+        for (int i = 0; i < MLT_BVH_WIDTH; ++i) {
+            if (n.count[i] == MLT_BVH8_EMPTY) {
                 bad_empty += n.child[i] != 0 || n.lo_x[i] != 0 || n.hi_z[i] != 0;
                 continue;
             }
@@ -244,7 +244,7 @@ void check_invariants4(const std::vector<Bvh4Node>& nodes, size_t num_prims,
     CHECK(bad_links == 0);
     CHECK(bad_empty == 0);
     CHECK(bad_packs == 0);
-    CHECK(max_depth < MLT_BVH4_MAX_DEPTH);
+    CHECK(max_depth < MLT_BVH8_MAX_DEPTH);
     CHECK(std::count(node_seen.begin(), node_seen.end(), 1) == long(nodes.size())); // all reached
     CHECK(std::count(prim_seen.begin(), prim_seen.end(), 1) == long(num_prims));    // each once
 }
@@ -252,9 +252,9 @@ void check_invariants4(const std::vector<Bvh4Node>& nodes, size_t num_prims,
 // Leaf slot boxes contain the primitives they hold (after reordering).
 void check_leaf_bounds(const SceneGeometry& g) {
     int outside = 0;
-    for (const Bvh4Node& n : g.nodes) {
-        for (int slot = 0; slot < 4; ++slot) {
-            if (n.count[slot] == MLT_BVH4_EMPTY || n.count[slot] == 0) continue;
+    for (const Bvh8Node& n : g.nodes) {
+        for (int slot = 0; slot < MLT_BVH_WIDTH; ++slot) {
+            if (n.count[slot] == MLT_BVH8_EMPTY || n.count[slot] == 0) continue;
             const float lo[3] = {n.lo_x[slot], n.lo_y[slot], n.lo_z[slot]};
             const float hi[3] = {n.hi_x[slot], n.hi_y[slot], n.hi_z[slot]};
             const uint32_t first_lane = MLT_LEAF_LANE(n.count[slot]);
@@ -265,10 +265,12 @@ void check_leaf_bounds(const SceneGeometry& g) {
                 for (int k = 0; k < 3; ++k) {
                     if (p.kind == MLT_PRIM_TRIANGLE) {
                         for (uint32_t v : {p.v0, p.v1, p.v2})
-                            outside += !(g.vertices[v].p[k] >= lo[k] && g.vertices[v].p[k] <= hi[k]);
+                            outside +=
+                                !(g.vertices[v].p[k] >= lo[k] && g.vertices[v].p[k] <= hi[k]);
                     } else {
                         const Sphere& s = g.spheres[p.v0];
-                        outside += !(s.center[k] - s.radius >= lo[k] && s.center[k] + s.radius <= hi[k]);
+                        outside +=
+                            !(s.center[k] - s.radius >= lo[k] && s.center[k] + s.radius <= hi[k]);
                     }
                 }
             }
@@ -340,7 +342,7 @@ SceneDesc random_spheres(int count, Rng& rng) {
 TEST_CASE("bvh: random triangle soup matches brute force", "[bvh]") {
     Rng rng(1);
     SceneGeometry g = build_geometry(triangle_soup(3000, rng));
-    check_invariants4(g.nodes, g.prims.size(), &g);
+    check_invariants8(g.nodes, g.prims.size(), &g);
     check_leaf_bounds(g);
     std::vector<Ray> rays = random_rays(g, 10000, rng);
     // Rays aimed at vertices and edge midpoints, where boxes and triangles touch.
@@ -363,7 +365,7 @@ TEST_CASE("bvh: random triangle soup matches brute force", "[bvh]") {
 TEST_CASE("bvh: random spheres match brute force", "[bvh]") {
     Rng rng(2);
     SceneGeometry g = build_geometry(random_spheres(400, rng));
-    check_invariants4(g.nodes, g.prims.size(), &g);
+    check_invariants8(g.nodes, g.prims.size(), &g);
     check_leaf_bounds(g);
     CHECK(count_mismatches(g, random_rays(g, 10000, rng)) == 0);
 }
@@ -373,7 +375,7 @@ TEST_CASE("bvh: triangles and spheres together match brute force", "[bvh]") {
     SceneDesc scene = triangle_soup(1000, rng);
     scene.spheres = random_spheres(100, rng).spheres;
     SceneGeometry g = build_geometry(scene);
-    check_invariants4(g.nodes, g.prims.size(), &g);
+    check_invariants8(g.nodes, g.prims.size(), &g);
     CHECK(count_mismatches(g, random_rays(g, 10000, rng)) == 0);
 }
 
@@ -387,7 +389,7 @@ TEST_CASE("bvh: degenerate inputs still give a valid tree", "[bvh]") {
         }
         Bvh bvh = build_bvh(boxes);
         check_invariants(bvh.nodes, boxes.size());
-        check_invariants4(collapse_bvh4(bvh.nodes), boxes.size());
+        check_invariants8(collapse_bvh8(bvh.nodes), boxes.size());
     }
     SECTION("points (zero-volume boxes) on a line") {
         std::vector<Aabb> boxes(100);
@@ -397,7 +399,7 @@ TEST_CASE("bvh: degenerate inputs still give a valid tree", "[bvh]") {
         }
         Bvh bvh = build_bvh(boxes);
         check_invariants(bvh.nodes, boxes.size());
-        check_invariants4(collapse_bvh4(bvh.nodes), boxes.size());
+        check_invariants8(collapse_bvh8(bvh.nodes), boxes.size());
     }
     SECTION("exponentially spaced boxes stay within the depth bound") {
         // The SAH peels off one box per level here; the median fallback must cap the depth.
@@ -411,7 +413,7 @@ TEST_CASE("bvh: degenerate inputs still give a valid tree", "[bvh]") {
         Bvh bvh = build_bvh(boxes);
         CHECK(bvh.depth <= MLT_BVH_MAX_DEPTH);
         check_invariants(bvh.nodes, boxes.size());
-        check_invariants4(collapse_bvh4(bvh.nodes), boxes.size());
+        check_invariants8(collapse_bvh8(bvh.nodes), boxes.size());
     }
     SECTION("one primitive: the root is a leaf") {
         std::vector<Aabb> boxes(1);
@@ -420,11 +422,11 @@ TEST_CASE("bvh: degenerate inputs still give a valid tree", "[bvh]") {
         Bvh bvh = build_bvh(boxes);
         REQUIRE(bvh.nodes.size() == 1);
         CHECK(bvh.nodes[0].count == 1);
-        std::vector<Bvh4Node> wide = collapse_bvh4(bvh.nodes); // the leaf is the root's one slot
+        std::vector<Bvh8Node> wide = collapse_bvh8(bvh.nodes); // the leaf is the root's one slot
         REQUIRE(wide.size() == 1);
         CHECK(wide[0].count[0] == 1);
-        CHECK(wide[0].count[1] == MLT_BVH4_EMPTY);
-        check_invariants4(wide, 1);
+        CHECK(wide[0].count[1] == MLT_BVH8_EMPTY);
+        check_invariants8(wide, 1);
     }
     SECTION("non-finite bounds are refused") {
         std::vector<Aabb> boxes(2);
@@ -441,7 +443,7 @@ TEST_CASE("bvh: small and deep trees match brute force", "[bvh]") {
     SECTION("one to five triangles: the root is a leaf, or has leaves for slots") {
         for (int n = 1; n <= 5; ++n) {
             SceneGeometry g = build_geometry(triangle_soup(n, rng));
-            check_invariants4(g.nodes, g.prims.size(), &g);
+            check_invariants8(g.nodes, g.prims.size(), &g);
             CHECK(count_mismatches(g, random_rays(g, 2000, rng)) == 0);
         }
     }
@@ -457,7 +459,7 @@ TEST_CASE("bvh: small and deep trees match brute force", "[bvh]") {
         }
         scene.meshes.push_back(mesh);
         SceneGeometry g = build_geometry(scene);
-        check_invariants4(g.nodes, g.prims.size(), &g);
+        check_invariants8(g.nodes, g.prims.size(), &g);
         std::vector<Ray> rays = random_rays(g, 4000, rng);
         for (int i = 0; i < 2000; ++i) { // along the row, through every triangle
             Ray ray;
@@ -468,6 +470,57 @@ TEST_CASE("bvh: small and deep trees match brute force", "[bvh]") {
         }
         CHECK(count_mismatches(g, rays) == 0);
     }
+}
+
+TEST_CASE("bvh: the 8-wide collapse keeps its depth bound where greedy slots alone would not",
+          "[bvh]") {
+    // A spine of binary nodes 59 levels deep, each beside a complete subtree of 8 leaves whose
+    // boxes are all the spine node's own, larger than the rest of the spine's (half its size):
+    // the greedy rule fills a node from that subtree and leaves the next spine node a slot, one
+    // spine level per 8-wide level, 59 levels against the stack's bound of MLT_BVH8_MAX_DEPTH.
+    // Without the fixed rule's fallback collapse_bvh8 throws; with it the tree stays within the
+    // bound and holds every leaf once.
+    std::vector<BvhNode> bin(1);
+    uint32_t prims = 0;
+    auto box = [&](uint32_t n, float size) {
+        for (int k = 0; k < 3; ++k)
+            bin[n].bmin[k] = 0.0f, bin[n].bmax[k] = size;
+    };
+    auto children = [&](uint32_t n) {
+        bin[n].count = 0;
+        bin[n].left_first = (uint32_t)bin.size();
+        bin.resize(bin.size() + 2);
+        return bin[n].left_first;
+    };
+    uint32_t spine = 0;
+    float size = 1e3f;
+    for (int level = 0; level < 59; ++level) {
+        box(spine, size);
+        const uint32_t c = children(spine);
+        std::vector<uint32_t> frontier{c}; // the big subtree, three levels, 8 leaves
+        for (int depth = 0; depth < 3; ++depth) {
+            std::vector<uint32_t> next;
+            for (uint32_t n : frontier) {
+                box(n, size);
+                const uint32_t k = children(n);
+                next.push_back(k);
+                next.push_back(k + 1);
+            }
+            frontier = next;
+        }
+        for (uint32_t n : frontier) {
+            box(n, size);
+            bin[n].count = 1;
+            bin[n].left_first = prims++;
+        }
+        spine = c + 1;
+        size /= 2;
+    }
+    box(spine, size);
+    bin[spine].count = 1;
+    bin[spine].left_first = prims++;
+    std::vector<Bvh8Node> nodes = collapse_bvh8(bin);
+    check_invariants8(nodes, prims);
 }
 
 TEST_CASE("bvh: an empty scene never reports a hit", "[bvh]") {
@@ -486,7 +539,7 @@ TEST_CASE("bvh: the build is deterministic", "[bvh]") {
     SceneGeometry ga = build_geometry(triangle_soup(2000, a));
     SceneGeometry gb = build_geometry(triangle_soup(2000, b));
     REQUIRE(ga.nodes.size() == gb.nodes.size());
-    CHECK(std::memcmp(ga.nodes.data(), gb.nodes.data(), ga.nodes.size() * sizeof(Bvh4Node)) == 0);
+    CHECK(std::memcmp(ga.nodes.data(), gb.nodes.data(), ga.nodes.size() * sizeof(Bvh8Node)) == 0);
     CHECK(std::memcmp(ga.prims.data(), gb.prims.data(), ga.prims.size() * sizeof(Primitive)) == 0);
     REQUIRE(ga.packs.size() == gb.packs.size());
     CHECK(std::memcmp(ga.packs.data(), gb.packs.data(), ga.packs.size() * sizeof(TriPack)) == 0);
@@ -549,7 +602,7 @@ TEST_CASE("bvh: shared scenes match brute force", "[bvh][scenes]") {
         options.lenient = c.lenient;
         SceneGeometry g = build_geometry(load_scene(c.path, options));
         REQUIRE(!g.prims.empty());
-        check_invariants4(g.nodes, g.prims.size(), &g);
+        check_invariants8(g.nodes, g.prims.size(), &g);
         check_leaf_bounds(g);
         // Brute force costs rays x primitives: keep it near 1e8 primitive tests (the coffee
         // scene, ~240k triangles, gets some 400 rays; the small scenes 10^4).

@@ -3,8 +3,8 @@
 // The tree is flattened into the BvhNode array below: node 0 is the root,
 // an interior node's children are adjacent (left_first, left_first + 1), and a leaf covers
 // [left_first, left_first + count) of the primitive array reordered into leaf order. An empty
-// input gives a single node with an inverted box (and count 0), which the collapse to 4-wide
-// nodes (bvh4.h) turns into a root without children.
+// input gives a single node with an inverted box (and count 0), which the collapse to 8-wide
+// nodes (bvh8.h) turns into a root without children.
 //
 // The build is sequential and deterministic (same boxes, same tree). Depth stays at most
 // MLT_BVH_MAX_DEPTH, the traversal stack's bound: where the SAH would go deeper the builder falls
@@ -19,8 +19,8 @@
 
 namespace mltedit {
 
-// A binary BVH node, 32 bytes: the builder's output, which host/upload/bvh4.h collapses into the
-// 4-wide tree the kernels walk. Interior nodes (count == 0) have children left_first and
+// A binary BVH node, 32 bytes: the builder's output, which host/upload/bvh8.h collapses into the
+// 8-wide tree the kernels walk. Interior nodes (count == 0) have children left_first and
 // left_first + 1; leaves hold primitives [left_first, left_first + count) of the reordered array.
 struct BvhNode {
     float bmin[3];

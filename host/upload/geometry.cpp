@@ -2,7 +2,7 @@
 #include "host/upload/geometry.h"
 
 #include "host/upload/bvh.h"
-#include "host/upload/bvh4.h"
+#include "host/upload/bvh8.h"
 #include "host/upload/tri_packs.h"
 
 #include <cmath>
@@ -103,7 +103,7 @@ SceneGeometry build_geometry(const SceneDesc& scene) {
         add_sphere(sphere, geo, bounds);
 
     Bvh bvh = build_bvh(bounds);
-    geo.nodes = collapse_bvh4(bvh.nodes);
+    geo.nodes = collapse_bvh8(bvh.nodes);
     std::vector<Primitive> prims(geo.prims.size());
     std::vector<int> area_light(geo.prims.size());
     for (size_t i = 0; i < bvh.order.size(); ++i) {

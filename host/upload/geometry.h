@@ -16,7 +16,7 @@ struct SceneGeometry {
     std::vector<Vertex> vertices;
     std::vector<Primitive> prims; // in BVH leaf order
     std::vector<Sphere> spheres;
-    std::vector<Bvh4Node> nodes; // the 4-wide BVH; its leaves index packs (host/upload/bvh4.h)
+    std::vector<Bvh8Node> nodes; // the 4-wide BVH; its leaves index packs (host/upload/bvh8.h)
     std::vector<TriPack> packs;  // the leaves' primitives, four to a pack (host/upload/tri_packs.h)
     std::vector<int> prim_area_light;                // parallel to prims
     float3 bounds_min{0, 0, 0}, bounds_max{0, 0, 0}; // of all shapes; zero for an empty scene

@@ -48,13 +48,13 @@ void pad(TriPack& pack, uint32_t used) {
 // The packs of one node's leaf slots, appended to `packs`; the slots are rewritten to index them.
 // A leaf of up to 4 goes into the first of the node's packs with room for it (first fit, so
 // leaves of 3 and 1 or 2 and 2 share one), a larger one into packs of its own.
-void pack_node(Bvh4Node& node, const std::vector<Primitive>& prims,
+void pack_node(Bvh8Node& node, const std::vector<Primitive>& prims,
                const std::vector<Vertex>& vertices, std::vector<TriPack>& packs) {
     const size_t begin = packs.size();
     std::vector<uint32_t> used; // lanes taken in packs[begin + j]
-    for (int slot = 0; slot < 4; ++slot) {
+    for (int slot = 0; slot < MLT_BVH_WIDTH; ++slot) {
         const uint32_t count = node.count[slot];
-        if (count == MLT_BVH4_EMPTY || count == 0) continue;
+        if (count == MLT_BVH8_EMPTY || count == 0) continue;
         const uint32_t first = node.child[slot];
         if (count > 4) {
             node.child[slot] = (uint32_t)packs.size();
@@ -86,18 +86,18 @@ void pack_node(Bvh4Node& node, const std::vector<Primitive>& prims,
 
 } // namespace
 
-std::vector<TriPack> pack_leaves(std::vector<Bvh4Node>& nodes, const std::vector<Primitive>& prims,
+std::vector<TriPack> pack_leaves(std::vector<Bvh8Node>& nodes, const std::vector<Primitive>& prims,
                                  const std::vector<Vertex>& vertices) {
     // Reserved for the worst case, a pack per leaf: a million-triangle mesh has some 40 MB of
     // packs, and a vector's growth would hold two copies at once (bench/run_throughput.py
     // reports the peak memory).
     size_t most = 0;
-    for (const Bvh4Node& node : nodes)
-        for (int slot = 0; slot < 4; ++slot)
-            if (node.count[slot] != MLT_BVH4_EMPTY) most += (node.count[slot] + 3) / 4;
+    for (const Bvh8Node& node : nodes)
+        for (int slot = 0; slot < MLT_BVH_WIDTH; ++slot)
+            if (node.count[slot] != MLT_BVH8_EMPTY) most += (node.count[slot] + 3) / 4;
     std::vector<TriPack> packs;
     packs.reserve(most);
-    for (Bvh4Node& node : nodes)
+    for (Bvh8Node& node : nodes)
         pack_node(node, prims, vertices, packs);
     return packs;
 }

@@ -3,7 +3,7 @@
 //
 // Why: a leaf's triangles were tested one at a time, each through its Primitive and three
 // Vertex reads; packed, one contiguous 160-byte read and one float4 test price four (issue 12).
-// pack_leaves rewrites every leaf slot of the 4-wide nodes to index its packs (Bvh4Node in
+// pack_leaves rewrites every leaf slot of the 8-wide nodes to index its packs (Bvh8Node in
 // types.h) and leaves the primitive array, which shading and the light table index, as it is.
 // A node's leaves of up to four share its packs where they fit (first fit in slot order; each
 // leaf's lanes are masked), which keeps a million-triangle mesh at about 0.56 packs per leaf;
@@ -18,9 +18,9 @@
 
 namespace mltedit {
 
-// nodes: as collapse_bvh4 (bvh4.h) builds them, leaves indexing `prims`; on return, leaves index
+// nodes: as collapse_bvh8 (bvh8.h) builds them, leaves indexing `prims`; on return, leaves index
 // the returned packs.
-std::vector<TriPack> pack_leaves(std::vector<Bvh4Node>& nodes, const std::vector<Primitive>& prims,
+std::vector<TriPack> pack_leaves(std::vector<Bvh8Node>& nodes, const std::vector<Primitive>& prims,
                                  const std::vector<Vertex>& vertices);
 
 } // namespace mltedit

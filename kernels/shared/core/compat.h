@@ -19,7 +19,7 @@
 #define make_float2(x, y) ((float2)((x), (y)))
 #define MLT_INF INFINITY
 #define MLT_ASSERT(c)
-#define MLT_SPLAT4(s) ((float4)(s)) // a float4 of four equal lanes
+#define MLT_SPLAT4(s) ((float4)(s))                   // a float4 of four equal lanes
 #define MLT_LANES4 ((float4)(0.0f, 1.0f, 2.0f, 3.0f)) // each lane's index
 
 #else
@@ -142,10 +142,10 @@ inline float3 sqrt(float3 a) {
 inline float3 exp(float3 a) {
     return {std::exp(a.x), std::exp(a.y), std::exp(a.z)};
 }
-// float4 and int4: what the 4-wide BVH's slab test and the packed triangle test use
-// (bvh_traverse.h, intersect.h), lane by lane in the same order of operations as OpenCL's, so host
-// tests see the kernels' rounding. Relational functions give OpenCL's vector truth (-1 or 0 per
-// lane); select and any read a lane's most significant bit, as OpenCL's vector forms do.
+// float4 and int4: what the packed triangle test uses (intersect.h), lane by lane in the same order
+// of operations as OpenCL's, so host tests see the kernels' rounding. Relational functions give
+// OpenCL's vector truth (-1 or 0 per lane); select and any read a lane's most significant bit, as
+// OpenCL's vector forms do.
 struct float4 {
     float x, y, z, w;
 };
@@ -248,6 +248,50 @@ inline void vstore4(float4 v, size_t offset, float* p) {
     p[1] = v.y;
     p[2] = v.z;
     p[3] = v.w;
+}
+// float8: the 8-wide BVH's slab test, lane by lane as OpenCL's.
+struct float8 {
+    float s[8];
+};
+template <typename F> inline float8 lanes8(float8 a, float8 b, F f) {
+    float8 r;
+    for (int i = 0; i < 8; ++i)
+        r.s[i] = f(a.s[i], b.s[i]);
+    return r;
+}
+inline float8 splat8(float v) {
+    float8 r;
+    for (int i = 0; i < 8; ++i)
+        r.s[i] = v;
+    return r;
+}
+inline float8 operator-(float8 a, float v) {
+    return lanes8(a, splat8(v), [](float p, float q) { return p - q; });
+}
+inline float8 operator*(float8 a, float v) {
+    return lanes8(a, splat8(v), [](float p, float q) { return p * q; });
+}
+inline float8 fmin(float8 a, float8 b) {
+    return lanes8(a, b, [](float p, float q) { return std::fmin(p, q); });
+}
+inline float8 fmax(float8 a, float8 b) {
+    return lanes8(a, b, [](float p, float q) { return std::fmax(p, q); });
+}
+inline float8 fmin(float8 a, float v) {
+    return fmin(a, splat8(v));
+}
+inline float8 fmax(float8 a, float v) {
+    return fmax(a, splat8(v));
+}
+inline float8 vload8(size_t offset, const float* p) {
+    float8 r;
+    for (int i = 0; i < 8; ++i)
+        r.s[i] = p[8 * offset + i];
+    return r;
+}
+inline void vstore8(float8 v, size_t offset, float* p) {
+    for (int i = 0; i < 8; ++i)
+        p[8 * offset + i] = v.s[i];
 }
 inline int as_int(float f) {
     int i;

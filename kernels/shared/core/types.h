@@ -17,29 +17,30 @@
 #define MLT_PRIM_FLIP_NORMAL 2u // ReverseOrientation xor a handedness-swapping transform
 #define MLT_PRIM_HAS_UV 4u      // triangle: vertices carry uv; else pbrt-v4's (0,0), (1,0), (1,1)
 
-// A 4-wide BVH node, 128 bytes (host/upload/bvh4.h builds it, bvh_traverse.h walks it). The
-// four children's boxes are stored by axis and bound (lo_x[0..3], hi_x[0..3], ...), so one slab
-// test in float4 arithmetic prices all four (issue 12: PoCL does not vectorise across work-items,
-// so the SIMD lanes have to come from within one ray's work). Slot i is
+// An 8-wide BVH node, 256 bytes (host/upload/bvh8.h builds it, bvh_traverse.h walks it). The
+// eight children's boxes are stored by axis and bound (lo_x[0..7], hi_x[0..7], ...), so one slab
+// test in float8 arithmetic prices all eight (issue 12: PoCL does not vectorise across
+// work-items, so the SIMD lanes have to come from within one ray's work). Slot i is
 //   interior:  count[i] == 0, child[i] the index of its node;
 //   leaf:      count[i] > 0: MLT_LEAF_COUNT(count[i]) primitives in TriPacks (below;
 //              host/upload/tri_packs.h) from child[i] on, from lane MLT_LEAF_LANE(count[i]) of
 //              the first, in the order of the reordered array. A leaf of up to 4 lies in one
 //              pack, which the node's other small leaves may share (their lanes are masked);
 //              a larger one starts at lane 0 of its own packs;
-//   unused:    count[i] == MLT_BVH4_EMPTY (its box is never tested: NaN or inverted boxes pass a
+//   unused:    count[i] == MLT_BVH8_EMPTY (its box is never tested: NaN or inverted boxes pass a
 //              slab test in some lanes, so emptiness is a flag, not a box).
-#define MLT_BVH4_EMPTY 0xFFFFFFFFu
+#define MLT_BVH_WIDTH 8
+#define MLT_BVH8_EMPTY 0xFFFFFFFFu
 #define MLT_LEAF_COUNT(c) ((c)&0xFFFFu)
 #define MLT_LEAF_LANE(c) ((c) >> 16)
 #define MLT_LEAF(count, lane) ((count) | ((lane) << 16))
 typedef struct {
-    float lo_x[4], hi_x[4];
-    float lo_y[4], hi_y[4];
-    float lo_z[4], hi_z[4];
-    uint child[4];
-    uint count[4];
-} Bvh4Node;
+    float lo_x[MLT_BVH_WIDTH], hi_x[MLT_BVH_WIDTH];
+    float lo_y[MLT_BVH_WIDTH], hi_y[MLT_BVH_WIDTH];
+    float lo_z[MLT_BVH_WIDTH], hi_z[MLT_BVH_WIDTH];
+    uint child[MLT_BVH_WIDTH];
+    uint count[MLT_BVH_WIDTH];
+} Bvh8Node;
 
 // Four primitives of a BVH leaf, packed for one float4 watertight test (intersect.h,
 // intersect_pack): p[v][k] holds coordinate k of vertex v of the four lanes' triangles, so a
@@ -371,7 +372,7 @@ typedef struct {
 // struct_sizes kernel (kernels/introspect.cl) report them in this order, so test_kernels_build
 // compares the host's layout with the device's; host/cl/kernel_args.h spells their OpenCL names.
 #define MLT_SHARED_STRUCTS(X)                                                                      \
-    X(Bvh4Node, 128)                                                                               \
+    X(Bvh8Node, 256)                                                                               \
     X(TriPack, 160)                                                                                \
     X(Vertex, 32)                                                                                  \
     X(Primitive, 32)                                                                               \

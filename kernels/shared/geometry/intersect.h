@@ -28,11 +28,11 @@ typedef struct {
 // Per-ray quantities computed once before a traversal.
 typedef struct {
     float3 o, d;
-    float3 inv_d;     // 1/d for the slab test, zero lanes replaced by a huge finite value
-    float ox, oy, oz; // origin lanes in the shear frame: o[kx], o[ky], o[kz]
-    float sx, sy, sz; // shear constants: -d[kx]/d[kz], -d[ky]/d[kz], 1/d[kz]
-    int kx, ky, kz;   // kz: the dominant axis of d; (kx, ky) keeps the winding
-    int near_x, near_y, near_z; // offsets in Bvh4Node of the near planes: lo_k (+0) or hi_k (+4)
+    float3 inv_d;               // 1/d for the slab test, zero lanes replaced by a huge finite value
+    float ox, oy, oz;           // origin lanes in the shear frame: o[kx], o[ky], o[kz]
+    float sx, sy, sz;           // shear constants: -d[kx]/d[kz], -d[ky]/d[kz], 1/d[kz]
+    int kx, ky, kz;             // kz: the dominant axis of d; (kx, ky) keeps the winding
+    int near_x, near_y, near_z; // offsets in Bvh8Node of the near planes: lo_k (+0) or hi_k (+8)
 } PreparedRay;
 
 MLT_FN float float3_lane(float3 v, int k) {
@@ -52,9 +52,9 @@ MLT_FN PreparedRay prepare_ray(Ray ray) {
     r.o = ray.o;
     r.d = ray.d;
     r.inv_d = make_float3(safe_inverse(ray.d.x), safe_inverse(ray.d.y), safe_inverse(ray.d.z));
-    r.near_x = r.inv_d.x >= 0.0f ? 0 : 4;
-    r.near_y = r.inv_d.y >= 0.0f ? 8 : 12;
-    r.near_z = r.inv_d.z >= 0.0f ? 16 : 20;
+    r.near_x = r.inv_d.x >= 0.0f ? 0 : MLT_BVH_WIDTH;
+    r.near_y = r.inv_d.y >= 0.0f ? 2 * MLT_BVH_WIDTH : 3 * MLT_BVH_WIDTH;
+    r.near_z = r.inv_d.z >= 0.0f ? 4 * MLT_BVH_WIDTH : 5 * MLT_BVH_WIDTH;
     float3 ad = fabs(ray.d);
     int kz = ad.x > ad.y ? (ad.x > ad.z ? 0 : 2) : (ad.y > ad.z ? 1 : 2);
     int kx = kz == 2 ? 0 : kz + 1;

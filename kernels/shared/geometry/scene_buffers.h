@@ -14,7 +14,7 @@
 
 // The arrays that are SceneView fields of the same name.
 #define MLT_SCENE_ARRAYS(X)                                                                        \
-    X(nodes, Bvh4Node, geometry.nodes)    /* the 4-wide BVH over prims (host/upload/bvh4.h) */     \
+    X(nodes, Bvh8Node, geometry.nodes)    /* the 4-wide BVH over prims (host/upload/bvh8.h) */     \
     X(packs, TriPack, geometry.packs)     /* the leaves' primitives, 4 to a pack (tri_packs.h) */  \
     X(prims, Primitive, geometry.prims)   /* triangles and spheres, in BVH leaf order */           \
     X(verts, Vertex, geometry.vertices)   /* mesh vertices in world space */                       \
