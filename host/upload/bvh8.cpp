@@ -80,7 +80,8 @@ struct Collapser {
         if (level >= MLT_BVH8_MAX_DEPTH)
             throw std::logic_error("collapse_bvh8: depth bound exceeded");
         uint32_t slots[MLT_BVH_WIDTH];
-        int num = choose_slots(b, 1 << 30, slots);
+        const int any_depth = MLT_BVH_MAX_DEPTH + 1; // no binary subtree is deeper
+        int num = choose_slots(b, any_depth, slots);
         for (int i = 0; i < num; ++i)
             if (bin[slots[i]].count == 0 &&
                 level + 1 + fixed_levels(slots[i]) > MLT_BVH8_MAX_DEPTH) {
