@@ -10,13 +10,20 @@
 # veach-mis and coffee with A, then B, in the reverse order every second round (ABBA: this VM's
 # speed drifts within minutes). Prints per case the median paths/s of each, B / A and the rounds
 # B won. BUILD (default build) holds bench_pathtrace; SCENES_DIR the shared scenes.
+#
+#   A_BENCH=old/build/bench_pathtrace B_BENCH=build/bench_pathtrace bench/ab_kernels.sh [ROUNDS]
+#
+# compares two builds instead (their embedded kernels), in the same rounds; A_BENCH or B_BENCH
+# replaces that side's kernel folder. bench/ab_paired.sh runs the same cases paired in time.
 set -euo pipefail
 N=${1:-4}
 HERE=$(cd "$(dirname "$0")" && pwd)
 SH=${SCENES_DIR:-$HERE/../../shared/scenes}
 BENCH=${BUILD:-$HERE/../build}/bench_pathtrace
-A=${A:?set A to a kernels folder}
-B=${B:?set B to a kernels folder}
+A_BENCH=${A_BENCH:-}
+B_BENCH=${B_BENCH:-}
+[ -n "$A_BENCH" ] || A=${A:?set A to a kernels folder (or A_BENCH to a bench_pathtrace)}
+[ -n "$B_BENCH" ] || B=${B:?set B to a kernels folder (or B_BENCH to a bench_pathtrace)}
 declare -A CASES=(
  [cornell]="$SH/cornell-box/scene-v4.pbrt --resolution 256x256"
  [veach]="$SH/veach-mis/scene-v4.pbrt --resolution 320x180"
@@ -27,10 +34,12 @@ trap 'rm -f "$RUNS"' EXIT
 for i in $(seq "$N"); do
   variants="A B"; [ $((i % 2)) = 0 ] && variants="B A"
   for v in $variants; do
-    dir=$A; [ $v = B ] && dir=$B
+    bin=$BENCH dir=
+    if [ $v = A ]; then if [ -n "$A_BENCH" ]; then bin=$A_BENCH; else dir=$A; fi
+    elif [ -n "$B_BENCH" ]; then bin=$B_BENCH; else dir=$B; fi
     for c in $ORDER; do
-      r=$(MLTEDIT_KERNEL_DIR=$dir "$BENCH" ${CASES[$c]} --spp 16 --maxdepth 5 --repeat 3 \
-            --rr off | grep -o 'paths_per_s=[^ ]*' | cut -d= -f2)
+      r=$(env ${dir:+MLTEDIT_KERNEL_DIR=$dir} "$bin" ${CASES[$c]} --spp 16 --maxdepth 5 \
+            --repeat 3 --rr off | grep -o 'paths_per_s=[^ ]*' | cut -d= -f2)
       echo "$i $c $v $r" | tee -a "$RUNS"
     done
   done

@@ -107,7 +107,7 @@ TEST_CASE("Fresnel equations against closed forms") {
                 }
         INFO("worst relative error where F >= 1e-3: " << worst);
         // Float rounding through the cancellations near the Brewster angle: 1.9e-5 measured on
-        // this grid, where the complex form in float (the kernels' before) reached 1.5e-5.
+        // this grid.
         CHECK(worst < 3e-5);
         CHECK(fr_complex(1.0f, 0.0f, 0.0f) == 1.0f); // eta + i k == 0
         CHECK(fr_complex(0.0f, 1.0f, 0.0f) == 0.0f); // no interface at grazing
