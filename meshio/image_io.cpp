@@ -11,14 +11,18 @@
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <filesystem>
 #include <optional>
+#include <mutex>
 #include <set>
+#include <thread>
 
 namespace mltedit {
 
@@ -47,6 +51,30 @@ void validate(const std::string& path, const Image& image) {
 }
 
 } // namespace
+
+// OpenEXR compresses and decompresses line blocks on its global thread pool, which starts empty.
+// Writing a rerender's 27 ZIP channels is otherwise one core's work (bench/README.md,
+// "bench_exr_write"). The blocks are compressed independently and written in order, so the
+// file's bytes do not depend on the thread count.
+namespace {
+std::mutex exr_threads_mutex;
+int exr_thread_count = 0; // 0: not set yet
+} // namespace
+
+void set_exr_threads(int threads) {
+    std::lock_guard<std::mutex> lock(exr_threads_mutex);
+    exr_thread_count = std::max(1, threads);
+    Imf::setGlobalThreadCount(exr_thread_count);
+}
+
+int exr_threads() {
+    {
+        std::lock_guard<std::mutex> lock(exr_threads_mutex);
+        if (exr_thread_count > 0) return exr_thread_count;
+    }
+    set_exr_threads((int)std::thread::hardware_concurrency());
+    return exr_threads();
+}
 
 const ImageLayer* Image::find_layer(const std::string& name) const {
     for (const ImageLayer& layer : layers)
@@ -86,7 +114,7 @@ void write_exr(const std::string& path, const Image& image, OutputSet* set) {
                                                     header.dataWindow(), x_stride, y_stride));
             }
         }
-        Imf::OutputFile out(file.temp_path().c_str(), header);
+        Imf::OutputFile out(file.temp_path().c_str(), header, exr_threads());
         out.setFrameBuffer(frame);
         out.writePixels(image.height);
     } catch (const std::exception& e) {
@@ -97,7 +125,7 @@ void write_exr(const std::string& path, const Image& image, OutputSet* set) {
 
 Image read_exr(const std::string& path) {
     try {
-        Imf::InputFile in(path.c_str());
+        Imf::InputFile in(path.c_str(), exr_threads());
         const Imf::Header& header = in.header();
         const Imath::Box2i window = header.dataWindow();
         Image image;

@@ -42,6 +42,11 @@ class ImageError : public std::runtime_error {
 // With `set`, the file is only written to its temporary name; set->commit_all() puts it in place.
 void write_exr(const std::string& path, const Image& image, OutputSet* set = nullptr);
 
+// Threads that compress and decompress EXR line blocks (OpenEXR's global pool): by default one
+// per hardware thread. The file's bytes do not depend on it. bench_exr_write sets it to compare.
+int exr_threads();
+void set_exr_threads(int threads);
+
 // Groups the channels X.R, X.G, X.B into layer X (and R, G, B into layer ""), in channel-name
 // order. A group with a Y channel and none of R, G, B (a luminance-only image, 1 channel) becomes
 // a grey layer, Y in all three. Other groups (alpha, depth, positions) are ignored.
