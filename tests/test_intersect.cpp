@@ -4,6 +4,9 @@
 // avoidance with offset_ray_origin, rays from inside spheres, and the hit point and normals that
 // surface_at reports.
 #include "host/upload/geometry.h"
+#include "host/upload/scene_setup.h"
+#include "kernels/shared/core/sampling.h"
+#include "kernels/shared/core/vecmath.h"
 #include "kernels/shared/geometry/bvh_traverse.h"
 
 #include <catch2/catch.hpp>
@@ -340,5 +343,66 @@ TEST_CASE("intersect: normal orientation follows pbrt-v4", "[intersect]") {
         sp = surface(g, at_sphere, hit);
         CHECK(hit.t == Approx(2.0f));
         CHECK(sp.ng.z == Approx(c.flip ? -1.0f : 1.0f));
+    }
+}
+
+TEST_CASE("intersect: a triangle light's stored point and normal are the ones surface_at reports",
+          "[intersect][lights]") {
+    // Next-event estimation reads a triangle light's p0, edges and oriented normal from its Light
+    // (types.h, MLT_AREA_TRIANGLE) instead of surface_at_triangle. Emission sidedness must agree
+    // between sampling the light and hitting it, so the stored normal must be the hit's normal
+    // at every point; where shading normals straddle the triangle it cannot be, and the light is
+    // oriented per point instead.
+    struct Case {
+        const char* name;
+        bool flip, normals;
+        float3 n[3];
+        uint expect_shape;
+    };
+    const float3 up = make_float3(0, 0, 1), down = make_float3(0, 0, -1);
+    const Case cases[] = {
+        {"no shading normals", false, false, {}, MLT_AREA_TRIANGLE},
+        {"ReverseOrientation", true, false, {}, MLT_AREA_TRIANGLE},
+        {"shading normals below", false, true, {down, down, normalize(make_float3(1, 0, -1))},
+         MLT_AREA_TRIANGLE},
+        {"shading normals above, flipped", true, true, {up, up, up}, MLT_AREA_TRIANGLE},
+        {"shading normals on both sides", false, true, {up, down, up},
+         MLT_AREA_TRIANGLE_PER_POINT},
+        {"a shading normal in the plane", false, true, {up, make_float3(1, 0, 0), up},
+         MLT_AREA_TRIANGLE_PER_POINT},
+    };
+    for (const Case& c : cases) {
+        INFO(c.name);
+        SceneDesc scene;
+        TriangleMeshDesc mesh;
+        mesh.material = 0;
+        mesh.p = {make_float3(0.5f, -1, 2), make_float3(3, 0.25f, 2), make_float3(1, 2, 2)};
+        mesh.indices = {0, 1, 2};
+        mesh.flip_normals = c.flip;
+        if (c.normals) mesh.n.assign(c.n, c.n + 3);
+        mesh.area_light = 0;
+        scene.meshes.push_back(mesh);
+        scene.area_lights.push_back(AreaLightDesc{});
+        HostScene host = prepare_scene(scene, nullptr, SceneOverrides{});
+        REQUIRE(host.lights.size() == 1);
+        const Light& light = host.lights[0];
+        CHECK(light.shape == c.expect_shape);
+        if (light.shape != MLT_AREA_TRIANGLE) continue;
+        const SceneGeometry& g = host.geometry;
+        Rng rng(11);
+        for (int i = 0; i < 200; ++i) {
+            const float2 b = sample_uniform_triangle(make_float2(rng.uniform(), rng.uniform()));
+            Hit hit;
+            hit.t = 0.0f;
+            hit.prim = light.prim;
+            hit.b1 = b.x;
+            hit.b2 = b.y;
+            const SurfacePoint sp = surface_at_triangle(&g.prims[light.prim], g.vertices.data(), hit);
+            const float3 p = load_float3_private(light.pos_dir) +
+                             load_float3_private(light.edge1) * b.x +
+                             load_float3_private(light.edge2) * b.y;
+            CHECK(length(p - sp.p) < 1e-6f);
+            CHECK(dot(load_float3_private(light.axis), sp.ng) > 1.0f - 1e-6f);
+        }
     }
 }

@@ -29,6 +29,36 @@ void set_rgb(float* dst, float3 v) {
     dst[0] = v.x, dst[1] = v.y, dst[2] = v.z;
 }
 
+// A triangle light's p0, edges and unit geometric normal, oriented as surface_at_triangle orients
+// it (types.h, MLT_AREA_TRIANGLE). With shading normals ng is turned to the side of the
+// interpolated normal; that interpolation is linear, so its side is every vertex normal's side
+// when they all agree. They must agree clearly (|cos| > 10^-3 for each nonzero normal, none
+// zero), so that the kernel's float interpolation cannot land on the other side: otherwise the
+// triangle is oriented per point (MLT_AREA_TRIANGLE_PER_POINT).
+void set_triangle_shape(const SceneGeometry& g, const Primitive& p, Light& light) {
+    const Vertex* v[3] = {&g.vertices[p.v0], &g.vertices[p.v1], &g.vertices[p.v2]};
+    const float3 p0 = load_float3_private(v[0]->p);
+    const float3 e1 = load_float3_private(v[1]->p) - p0, e2 = load_float3_private(v[2]->p) - p0;
+    float3 ng = normalize(cross(e1, e2));
+    if (p.flags & MLT_PRIM_FLIP_NORMAL) ng = -ng;
+    light.shape = MLT_AREA_TRIANGLE;
+    if (p.flags & MLT_PRIM_HAS_NORMALS) {
+        int above = 0, below = 0;
+        for (const Vertex* vi : v) {
+            const float3 n = load_float3_private(vi->n);
+            const float len = length(n), c = len > 0 ? dot(ng, n) / len : 0.0f;
+            above += c > 1e-3f;
+            below += c < -1e-3f;
+        }
+        if (below == 3) ng = -ng;
+        else if (above != 3) light.shape = MLT_AREA_TRIANGLE_PER_POINT;
+    }
+    set_rgb(light.pos_dir, p0);
+    set_rgb(light.edge1, e1);
+    set_rgb(light.edge2, e2);
+    set_rgb(light.axis, ng);
+}
+
 } // namespace
 
 void build_light_table(const SceneDesc& scene, HostScene& host) {
@@ -51,8 +81,10 @@ void build_light_table(const SceneDesc& scene, HostScene& host) {
         if (p.kind == MLT_PRIM_SPHERE) {
             float rad = g.spheres[p.v0].radius;
             light.area = 4.0f * (float)M_PI * rad * rad;
+            light.shape = MLT_AREA_SPHERE;
         } else {
             light.area = triangle_area(g, p);
+            set_triangle_shape(g, p, light);
         }
         if (!(y > 0) || !(light.area > 0)) continue;
         set_rgb(light.L, desc.L);

@@ -201,7 +201,17 @@ typedef struct {
 #define MLT_LIGHT_INFINITE 3u // radiance L from every direction, times the map if envmap != 0
 #define MLT_LIGHT_SPOT 4u     // position in pos_dir, intensity in L, cone in axis / cos_*
 
-// A light, 80 bytes. select_prob is the probability that next-event estimation picks it
+// An area light's shape. A triangle's point, edges and geometric normal are copied into its
+// Light, so next-event estimation reads neither Primitive nor Vertex and normalises nothing
+// (issue 12: surface_at_triangle's share of path tracing the Cornell box was 6 % from light
+// sampling alone). Its normal is oriented as surface_at_triangle orients it, which is the same
+// over the whole triangle unless the mesh's shading normals lie on both sides of it; such a
+// triangle keeps the per-point orientation.
+#define MLT_AREA_TRIANGLE 0u         // pos_dir = p0, edge1 = p1 - p0, edge2 = p2 - p0, axis = ng
+#define MLT_AREA_TRIANGLE_PER_POINT 1u // ng's orientation varies: surface_at_triangle per point
+#define MLT_AREA_SPHERE 2u
+
+// A light, 104 bytes. select_prob is the probability that next-event estimation picks it
 // (chosen by power on the host); every NEE pdf includes it (ALGORITHM.md §2: p_A includes the
 // light-selection probability).
 typedef struct {
@@ -210,14 +220,18 @@ typedef struct {
     uint twosided; // area lights: emit from both faces
     float area;    // area lights: surface area in world space
     float L[4];    // radiance (area, distant, infinite) or intensity (point, spot), scale applied
-    float pos_dir[3];
+    float pos_dir[3]; // point, spot: position; distant: direction; MLT_AREA_TRIANGLE: p0
     float select_prob;
-    float axis[3];   // spot: unit world-space axis of the cone (from -> to)
+    float axis[3];   // spot: unit world-space axis of the cone (from -> to); MLT_AREA_TRIANGLE:
+                     // the unit geometric normal, oriented
     float cos_inner; // spot: cos(coneangle - conedelta): full intensity within
     float cos_outer; // spot: cos(coneangle): no light beyond
     uint envmap;     // infinite: 1 when L multiplies the environment map
                      // (kernels/shared/light/envmap_sampling.h)
-    uint pad[2];
+    uint shape;      // area lights: MLT_AREA_*
+    float edge1[3];  // MLT_AREA_TRIANGLE: p1 - p0
+    float edge2[3];  // MLT_AREA_TRIANGLE: p2 - p0
+    uint pad;
 } Light;
 
 // ----------------------------------------------------------------------------- scene / camera
@@ -380,7 +394,7 @@ typedef struct {
     X(Material, 128)                                                                               \
     X(TexNode, 64)                                                                                 \
     X(TexImage, 16)                                                                                \
-    X(Light, 80)                                                                                   \
+    X(Light, 104)                                                                                  \
     X(SceneInfo, 128)                                                                              \
     X(PtPass, 24)                                                                                  \
     X(MltParams, 100)                                                                              \

@@ -100,11 +100,10 @@ MLT_FN float cone_one_minus_cos(float sin2_max) {
 // Solid-angle pdf at `ref` of the light point p_light with geometric normal n_light.
 MLT_FN float area_light_pdf(const SceneView* sc, const Light* light, float3 ref, float3 p_light,
                             float3 n_light) {
-    Primitive prim = sc->prims[light->prim];
-    if (prim.kind == MLT_PRIM_SPHERE) {
+    if (light->shape == MLT_AREA_SPHERE) {
         float sin2_max, dc;
         float3 wc;
-        if (sphere_cone_visible(sc->spheres[prim.v0], ref, &sin2_max, &wc, &dc))
+        if (sphere_cone_visible(sc->spheres[sc->prims[light->prim].v0], ref, &sin2_max, &wc, &dc))
             return light->select_prob / (2.0f * MLT_PI * cone_one_minus_cos(sin2_max));
     }
     float3 d = p_light - ref;
@@ -118,8 +117,15 @@ MLT_FN float area_light_pdf(const SceneView* sc, const Light* light, float3 ref,
 // surface_at orients it (so that emission sidedness agrees between sampling and hitting).
 MLT_FN void sample_area_light_point(const SceneView* sc, const Light* light, float3 ref, float2 u,
                                     float3* p, float3* n) {
-    Primitive prim = sc->prims[light->prim];
-    if (prim.kind == MLT_PRIM_SPHERE) {
+    if (light->shape == MLT_AREA_TRIANGLE) {
+        float2 b = sample_uniform_triangle(u);
+        *p = load_float3_private(light->pos_dir) + load_float3_private(light->edge1) * b.x +
+             load_float3_private(light->edge2) * b.y;
+        *n = load_float3_private(light->axis);
+        return;
+    }
+    if (light->shape == MLT_AREA_SPHERE) {
+        Primitive prim = sc->prims[light->prim];
         Sphere sph = sc->spheres[prim.v0];
         float3 c = load_float3_private(sph.center);
         float sin2_max, dc;
