@@ -627,3 +627,31 @@ TEST_CASE("bvh: the scene hash does not depend on how the BVH is laid out", "[bv
     moved.geometry.vertices[0].p[0] += 1.0f;
     CHECK(scene_hash(moved) != h);
 }
+
+TEST_CASE("bvh: the scene hash leaves out what a triangle light copies from its triangle",
+          "[bvh]") {
+    // A triangle light stores its triangle's point, edges and normal (types.h, MLT_AREA_TRIANGLE)
+    // for next-event estimation. They are copies of the vertices, which are hashed already, so
+    // the fingerprint must not see them: source images rendered before they existed keep their
+    // hash.
+    Rng rng(9);
+    SceneDesc scene = triangle_soup(20, rng);
+    scene.meshes[0].area_light = 0;
+    scene.area_lights.push_back(AreaLightDesc{});
+    HostScene host = prepare_scene(scene, nullptr, SceneOverrides{});
+    REQUIRE(!host.lights.empty());
+    const uint64_t h = scene_hash(host);
+    HostScene without = host;
+    for (Light& l : without.lights) {
+        REQUIRE(l.type == MLT_LIGHT_AREA);
+        l.shape = 0;
+        std::fill(l.pos_dir, l.pos_dir + 3, 0.0f);
+        std::fill(l.axis, l.axis + 3, 0.0f);
+        std::fill(l.edge1, l.edge1 + 3, 0.0f);
+        std::fill(l.edge2, l.edge2 + 3, 0.0f);
+    }
+    CHECK(scene_hash(without) == h);
+    HostScene brighter = host; // what the light is does count
+    brighter.lights[0].L[1] *= 2.0f;
+    CHECK(scene_hash(brighter) != h);
+}

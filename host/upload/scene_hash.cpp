@@ -2,6 +2,8 @@
 
 #include "host/util/hash.h"
 
+#include <algorithm>
+
 namespace mltedit {
 
 namespace {
@@ -10,6 +12,34 @@ template <class T> void add_vector(Fnv1a64& h, const std::vector<T>& v, size_t n
     uint64_t count = n < v.size() ? n : v.size();
     h.add(&count, sizeof count);
     if (count) h.add(v.data(), count * sizeof(T));
+}
+// A light as the fingerprint sees it: the 80-byte layout Light had before issue 12 stored a
+// triangle light's point, edges and normal in it (types.h, MLT_AREA_TRIANGLE). Those are copies of
+// the geometry, already hashed with the vertices, so they are left out and the fingerprint of a
+// scene, and with it every source image rendered before, stays the same.
+struct FingerprintLight {
+    uint32_t type, prim, twosided;
+    float area, L[4], pos_dir[3], select_prob, axis[3], cos_inner, cos_outer;
+    uint32_t envmap, pad[2];
+};
+static_assert(sizeof(FingerprintLight) == 80, "the fingerprint's light layout is fixed");
+
+void add_lights(Fnv1a64& h, const std::vector<Light>& lights) {
+    std::vector<FingerprintLight> v(lights.size());
+    for (size_t i = 0; i < lights.size(); ++i) {
+        const Light& l = lights[i];
+        FingerprintLight& f = v[i];
+        f = FingerprintLight{};
+        f.type = l.type, f.prim = l.prim, f.twosided = l.twosided, f.area = l.area;
+        f.select_prob = l.select_prob, f.cos_inner = l.cos_inner, f.cos_outer = l.cos_outer;
+        f.envmap = l.envmap;
+        std::copy(l.L, l.L + 4, f.L);
+        if (l.type != MLT_LIGHT_AREA) {
+            std::copy(l.pos_dir, l.pos_dir + 3, f.pos_dir);
+            std::copy(l.axis, l.axis + 3, f.axis);
+        }
+    }
+    add_vector(h, v);
 }
 } // namespace
 
@@ -22,7 +52,7 @@ uint64_t scene_hash(const HostScene& host) {
     add_vector(h, host.geometry.vertices);
     add_vector(h, host.geometry.prims);
     add_vector(h, host.geometry.spheres);
-    add_vector(h, host.lights);
+    add_lights(h, host.lights);
     add_vector(h, host.envmap);
     add_vector(h, host.materials_s);
     // S's textures: the prefix of the merged tables that S's materials reach (texture_table.h).
