@@ -665,51 +665,56 @@ void ChainRun::estimate_b(const std::vector<uint32_t>& counts, MltResult& r) {
 // §3's plain resolve. A batch with b' = 0 contributes 0 (§3).
 void ChainRun::resolve_films(const std::vector<uint32_t>& counts, MltResult& r) {
     estimate_b(counts, r);
-    const size_t film_len = (size_t)K * pixels * 3;
-    auto read = [&](const cl::Buffer& b, size_t n) {
-        std::vector<cl_long> v(n);
-        device.queue().enqueueReadBuffer(b, CL_TRUE, 0, n * sizeof(cl_long), v.data());
+    // One batch at a time, through buffers reused from batch to batch: reading all K films at
+    // once took K * 24 bytes per pixel and film (1.6 GB per step at 1920x1080 with the pair's
+    // films), and faulting in that much fresh memory cost more than the copy itself.
+    const size_t batch_len = (size_t)pixels * 3;
+    auto read = [&](const cl::Buffer& b, size_t offset, size_t n, std::vector<cl_long>& v) {
+        v.resize(n);
+        device.queue().enqueueReadBuffer(b, CL_TRUE, offset * sizeof(cl_long),
+                                         n * sizeof(cl_long), v.data());
         world::sum(v); // exact: the films are integers (mod 2^64), the ranks' chains disjoint
-        return v;
     };
-    std::vector<cl_long> fa = read(buf.film_a, film_len);
-    std::vector<cl_long> fb = pair ? read(buf.film_b, film_len) : std::vector<cl_long>();
     const bool has_s = p.lambda_b > 0.0f;
-    std::vector<cl_long> fs = has_s ? read(buf.film_s, film_len * (pair ? 2 : 1))
-                                    : std::vector<cl_long>();
-    r.film_a.assign(K, std::vector<float>(pixels * 3));
-    if (pair) r.film_b.assign(K, std::vector<float>(pixels * 3));
+    const size_t stride = pair ? 6 : 3; // film S: per pixel, A's 3 then B's 3 for the pair
+    std::vector<cl_long> fa, fb, fs;
+    r.film_a.assign(K, std::vector<float>(batch_len));
+    if (pair) r.film_b.assign(K, std::vector<float>(batch_len));
     const double bw = r.b_weights;
     for (int k = 0; k < K; ++k) {
+        read(buf.film_a, (size_t)k * batch_len, batch_len, fa);
+        if (pair) read(buf.film_b, (size_t)k * batch_len, batch_len, fb);
+        if (has_s) read(buf.film_s, (size_t)k * pixels * stride, (size_t)pixels * stride, fs);
         const double scale = (has_s ? bw : r.b[k]) / r.spp_per_batch / p.fixed_scale;
         const double corr = has_s && bw > 0 ? r.b[k] / bw - 1.0 : 0.0;
         for (uint32_t j = 0; j < pixels; ++j)
             for (int c = 0; c < 3; ++c) {
-                const size_t i = (size_t)k * pixels * 3 + (size_t)j * 3 + c;
+                const size_t i = (size_t)j * 3 + c;
                 double a = (double)fa[i], b = pair ? (double)fb[i] : 0.0;
                 if (has_s) {
-                    const size_t stride = pair ? 6 : 3;
-                    const size_t si = ((size_t)k * pixels + j) * stride + c;
+                    const size_t si = (size_t)j * stride + c;
                     a += corr * (double)fs[si];
                     if (pair) b += corr * (double)fs[si + 3];
                 }
-                r.film_a[k][(size_t)j * 3 + c] = (float)(a * scale);
-                if (pair) r.film_b[k][(size_t)j * 3 + c] = (float)(b * scale);
+                r.film_a[k][i] = (float)(a * scale);
+                if (pair) r.film_b[k][i] = (float)(b * scale);
             }
     }
 }
 
 // n = sum w as it is; the second moments scaled by c_k^2, c_k = b_k / spp_k (MltResult::moments).
+// One batch at a time, as resolve_films.
 void ChainRun::resolve_moments(MltResult& r) {
     const size_t per_batch = (size_t)pixels * MLT_MOMENTS_PER_PIXEL;
-    std::vector<cl_long> m(K * per_batch);
-    device.queue().enqueueReadBuffer(buf.moments, CL_TRUE, 0, m.size() * sizeof(cl_long), m.data());
-    world::sum(m);
+    std::vector<cl_long> m(per_batch);
     r.moments.assign(K, std::vector<double>(per_batch));
     for (int k = 0; k < K; ++k) {
-        double c = r.b[k] / r.spp_per_batch;
+        device.queue().enqueueReadBuffer(buf.moments, CL_TRUE, (size_t)k * per_batch * sizeof(cl_long),
+                                         per_batch * sizeof(cl_long), m.data());
+        world::sum(m);
+        const double c = r.b[k] / r.spp_per_batch;
         for (size_t i = 0; i < per_batch; ++i) {
-            double v = m[(size_t)k * per_batch + i] / p.moment_scale;
+            const double v = m[i] / p.moment_scale;
             r.moments[k][i] = i % MLT_MOMENTS_PER_PIXEL == 0 ? v : v * c * c;
         }
     }
