@@ -1,6 +1,6 @@
 // nlmeans.cl: the NL-means filter of the blend's covariance images (ALGORITHM.md §5, "NL-means").
-// One work-item per pixel; no barriers, no local memory; the loops run in a fixed order, so the
-// result is a pure function of the inputs and the device. Run by host/rerender/nlmeans.cpp.
+// One work-item per MLT_NLM_RUN pixels of a row; no barriers, no local memory; the loops run in
+// a fixed order, so the result is a pure function of the inputs and the device. Run by host/rerender/nlmeans.cpp.
 //
 //   nlm_filter  out_p = Σ_q w(p,q) in_q / Σ_q w(p,q) for every entry of an N-entry image, with
 //               weights w(p,q) from a guide image u (rgb) and its per-pixel variance V (rgb).
@@ -28,48 +28,78 @@ MLT_FN float nlm_channel_distance(float up, float uq, float vp, float vq, float 
     return (du * du - (vp + fmin(vp, vq))) / (1e-10f + k2 * (vp + vq));
 }
 
-// d²(p,q) averaged over the patch and the channels, before the max(0, .).
-MLT_FN float nlm_patch_distance(const NlmParams* p, __global const float* guide,
-                                __global const float* guide_var, int px, int py, int qx, int qy) {
+// The patch distance of pixel p = (px, py) and neighbour q = p + (dx, dy) sums d²_c over the
+// patch pairs (clamp(p + o), clamp(q + o)). Each pair depends on p only through px + ox and py,
+// so the pixels of a row share them: for the column x = px + ox the sum over oy and c,
+//   col(x) = Σ_oy Σ_c d²_c((clamp(x), clamp(py + oy)), (clamp(x + dx), clamp(py + dy + oy))),
+// serves every pixel whose patch holds column x, and a pixel's distance is the sum of its
+// 2P + 1 columns. A work-item filters MLT_NLM_RUN pixels of a row, so it computes RUN + 2P
+// columns per neighbour offset where one pixel at a time computed (2P + 1) columns each: 30 in
+// place of 72 channel distances, each with a division, for 8 pixels of a 3x3 patch. The terms are
+// the pixel-at-a-time filter's exactly (borders included), summed in another order.
+MLT_FN float nlm_column_distance(const NlmParams* p, __global const float* guide,
+                                 __global const float* guide_var, int x, int dx, int py, int qy,
+                                 float k2) {
     int W = (int)p->width, H = (int)p->height, P = p->patch_radius;
-    float k2 = p->k * p->k;
+    int ax = nlm_clamp_index(x, W), bx = nlm_clamp_index(x + dx, W);
     float sum = 0.0f;
     for (int oy = -P; oy <= P; ++oy) {
         int ay = nlm_clamp_index(py + oy, H), by = nlm_clamp_index(qy + oy, H);
-        for (int ox = -P; ox <= P; ++ox) {
-            int ax = nlm_clamp_index(px + ox, W), bx = nlm_clamp_index(qx + ox, W);
-            int a = 3 * (ay * W + ax), b = 3 * (by * W + bx);
-            for (int c = 0; c < 3; ++c)
-                sum += nlm_channel_distance(guide[a + c], guide[b + c], guide_var[a + c],
-                                            guide_var[b + c], k2);
-        }
+        int a = 3 * (ay * W + ax), b = 3 * (by * W + bx);
+        for (int c = 0; c < 3; ++c)
+            sum += nlm_channel_distance(guide[a + c], guide[b + c], guide_var[a + c],
+                                        guide_var[b + c], k2);
     }
-    int side = 2 * P + 1;
-    return sum / (float)(3 * side * side);
+    return sum;
 }
 
+// Work-item id filters pixels x0 .. x0 + RUN - 1 of row py (fewer at the row's end), x0 = RUN *
+// (id % runs per row). The neighbours q run in the same order as for one pixel at a time: rows
+// of the window, then columns, each pixel skipping those outside the image.
 __kernel void nlm_filter(NlmParams p, __global const float* guide, __global const float* guide_var,
                          __global const float* in, __global float* out) {
+    const uint runs = (p.width + MLT_NLM_RUN - 1u) / MLT_NLM_RUN;
     uint id = get_global_id(0);
-    if (id >= p.width * p.height) return;
+    if (id >= runs * p.height) return;
     int W = (int)p.width, H = (int)p.height, R = p.window_radius;
-    int px = (int)(id % p.width), py = (int)(id / p.width);
+    int P = min(p.patch_radius, MLT_NLM_MAX_PATCH_RADIUS);
+    int py = (int)(id / runs), x0 = (int)(id % runs) * MLT_NLM_RUN;
+    int nrun = min(MLT_NLM_RUN, W - x0);
     uint n = min(p.entries, MLT_NLM_MAX_ENTRIES);
-    float acc[MLT_NLM_MAX_ENTRIES];
-    for (uint e = 0; e < MLT_NLM_MAX_ENTRIES; ++e)
-        acc[e] = 0.0f;
-    float wsum = 0.0f;
-    for (int qy = max(py - R, 0); qy <= min(py + R, H - 1); ++qy) {
-        for (int qx = max(px - R, 0); qx <= min(px + R, W - 1); ++qx) {
-            float d2 = nlm_patch_distance(&p, guide, guide_var, px, py, qx, qy);
-            float w = (qx == px && qy == py) ? 1.0f : (isnan(d2) ? 0.0f : exp(-fmax(0.0f, d2)));
-            wsum += w;
-            __global const float* src = in + (size_t)(qy * W + qx) * n;
-            for (uint e = 0; e < n; ++e)
-                acc[e] += w * src[e];
+    float k2 = p.k * p.k;
+    int side = 2 * P + 1;
+    float acc[MLT_NLM_RUN][MLT_NLM_MAX_ENTRIES];
+    float wsum[MLT_NLM_RUN];
+    for (int j = 0; j < MLT_NLM_RUN; ++j) {
+        wsum[j] = 0.0f;
+        for (uint e = 0; e < MLT_NLM_MAX_ENTRIES; ++e)
+            acc[j][e] = 0.0f;
+    }
+    float col[MLT_NLM_RUN + 2 * MLT_NLM_MAX_PATCH_RADIUS];
+    for (int dy = -R; dy <= R; ++dy) {
+        int qy = py + dy;
+        if (qy < 0 || qy >= H) continue;
+        for (int dx = -R; dx <= R; ++dx) {
+            for (int i = 0; i < nrun + 2 * P; ++i)
+                col[i] = nlm_column_distance(&p, guide, guide_var, x0 - P + i, dx, py, qy, k2);
+            for (int j = 0; j < nrun; ++j) {
+                int qx = x0 + j + dx;
+                if (qx < 0 || qx >= W) continue;
+                float sum = 0.0f;
+                for (int i = 0; i < side; ++i)
+                    sum += col[j + i];
+                float d2 = sum / (float)(3 * side * side);
+                float w = (dx == 0 && dy == 0) ? 1.0f : (isnan(d2) ? 0.0f : exp(-fmax(0.0f, d2)));
+                wsum[j] += w;
+                __global const float* src = in + (size_t)(qy * W + qx) * n;
+                for (uint e = 0; e < n; ++e)
+                    acc[j][e] += w * src[e];
+            }
         }
     }
-    __global float* dst = out + (size_t)id * n;
-    for (uint e = 0; e < n; ++e)
-        dst[e] = acc[e] / wsum;
+    for (int j = 0; j < nrun; ++j) {
+        __global float* dst = out + (size_t)(py * W + x0 + j) * n;
+        for (uint e = 0; e < n; ++e)
+            dst[e] = acc[j][e] / wsum[j];
+    }
 }

@@ -102,7 +102,8 @@ TEST_CASE("the NL-means kernel matches the host reference", "[nlmeans]") {
                                      {100, 70, 6, {}},
                                      {20, 20, 6, {0, 0, 0.45f}},
                                      {23, 11, 3, {5, 2, 1.0f}},
-                                     {9, 40, 6, {2, 0, 0.2f}}};
+                                     {9, 40, 6, {2, 0, 0.2f}},
+                                     {19, 12, 6, {2, MLT_NLM_MAX_PATCH_RADIUS, 0.45f}}};
     uint64_t seed = 1;
     for (const Case& c : cases) {
         INFO(c.w << "x" << c.h << ", " << c.n << " entries, window radius " << c.o.window_radius
@@ -227,4 +228,8 @@ TEST_CASE("nlmeans rejects sizes it cannot filter", "[nlmeans]") {
     CHECK_THROWS_AS(nlmeans_filter_reference(g.u, g.v, e, 6, 4, 4), std::invalid_argument);
     CHECK_THROWS_AS(filter(g, std::vector<float>(16), 1, 4, 4, {-1, 1, 0.45f}),
                     std::invalid_argument);
+    // The kernel's column sums hold at most MLT_NLM_MAX_PATCH_RADIUS on each side of a run.
+    CHECK_THROWS_AS(
+        filter(g, std::vector<float>(16), 1, 4, 4, {1, MLT_NLM_MAX_PATCH_RADIUS + 1, 0.45f}),
+        std::invalid_argument);
 }

@@ -35,10 +35,11 @@ NlmParams make_nlm_params(int width, int height, int entries_per_pixel, const Nl
     if (entries_per_pixel < 1 || entries_per_pixel > (int)MLT_NLM_MAX_ENTRIES)
         throw std::invalid_argument(fmt::format("nlmeans: {} entries per pixel (1 to {})",
                                                 entries_per_pixel, MLT_NLM_MAX_ENTRIES));
-    if (options.window_radius < 0 || options.patch_radius < 0 || !(options.k > 0.0f))
-        throw std::invalid_argument(
-            fmt::format("nlmeans: window radius {}, patch radius {}, k {} (need >= 0, >= 0, > 0)",
-                        options.window_radius, options.patch_radius, options.k));
+    if (options.window_radius < 0 || options.patch_radius < 0 ||
+        options.patch_radius > MLT_NLM_MAX_PATCH_RADIUS || !(options.k > 0.0f))
+        throw std::invalid_argument(fmt::format(
+            "nlmeans: window radius {}, patch radius {}, k {} (need >= 0, 0 to {}, > 0)",
+            options.window_radius, options.patch_radius, options.k, MLT_NLM_MAX_PATCH_RADIUS));
     NlmParams p{};
     p.width = (uint)width;
     p.height = (uint)height;
@@ -77,7 +78,8 @@ std::vector<float> nlmeans_filter(Device& device, const cl::Program& program,
         .buffer<float>(in)
         .buffer<float>(out)
         .done();
-    run_kernel_1d(device, kernel, (size_t)width * (size_t)height);
+    // One work-item per run of MLT_NLM_RUN pixels of a row (kernels/nlmeans.cl).
+    run_kernel_1d(device, kernel, (size_t)((width + MLT_NLM_RUN - 1) / MLT_NLM_RUN) * height);
     std::vector<float> result(entries.size());
     device.queue().enqueueReadBuffer(out, CL_TRUE, 0, result.size() * sizeof(float), result.data());
     return result;

@@ -369,6 +369,11 @@ enum { MLT_STATS(MLT_STAT_ENUM_) MLT_STAT_COUNT };
 // ------------------------------------------------------------------ NL-means covariance filter
 // Most entries per pixel kernels/nlmeans.cl filters in one launch (6 for a symmetric 3x3 Σ).
 #define MLT_NLM_MAX_ENTRIES 8u
+// Pixels of one row that one nlm_filter work-item filters: neighbouring pixels share the patch
+// distances of their overlapping patches (kernels/nlmeans.cl). Patch radii up to
+// MLT_NLM_MAX_PATCH_RADIUS, the CLI's bound.
+#define MLT_NLM_RUN 8
+#define MLT_NLM_MAX_PATCH_RADIUS 8
 
 // Parameters of one launch of nlm_filter (ALGORITHM.md §5, "NL-means"), 32 bytes.
 typedef struct {
