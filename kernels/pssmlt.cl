@@ -149,7 +149,8 @@ __kernel void mlt_start(MLT_SCENE_KERNEL_ARGS, MltParams p, uint init,
     st.large_sum = st.large_comp = 0.0f;
     st.pending_w = 0.0f;
     st.pending_n = 0u;
-    st.pad[0] = st.pad[1] = 0u;
+    st.u_in_prop = 0u;
+    st.pad = 0u;
     states[id] = st;
 }
 
@@ -249,9 +250,12 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
     SceneView sc = MLT_SCENE_VIEW();
     uint batch = c / p.chains_per_batch;
     const BatchFilms f = mlt_batch_films(&p, batch, film_a, film_b, film_s, moments);
-    __global float* uc = u_cur + (size_t)c * p.dims;
-    __global float* up = u_prop + (size_t)c * p.dims;
     ChainState st = states[c];
+    // The current state's vector and the proposal's, in the chain's slots of u_cur and u_prop
+    // by ChainState.u_in_prop. Every step writes the whole proposal (mlt_mutate_all,
+    // mlt_uniform_all), so an accepted one becomes the current vector where it lies.
+    __global float* uc = (st.u_in_prop ? u_prop : u_cur) + (size_t)c * p.dims;
+    __global float* up = (st.u_in_prop ? u_cur : u_prop) + (size_t)c * p.dims;
     Rng rng = rng_make(rng_key(MLT_RNG_CHAIN, p.seed, batch, c % p.chains_per_batch));
     rng.counter = st.rng_counter;
     uint count[MLT_STAT_COUNT];
@@ -340,8 +344,10 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
             if (p.splat)
                 mlt_flush_state(f, &p, importance, visits, &st, q_x, w_cur, n_cur,
                                 &count[MLT_STAT_CLAMPED]);
-            for (uint d = 0; d < p.dims; ++d)
-                uc[d] = up[d];
+            __global float* held = uc;
+            uc = up;
+            up = held;
+            st.u_in_prop ^= 1u;
             st.target = I;
             st.c_s[0] = pr.c[0].x, st.c_s[1] = pr.c[0].y, st.c_s[2] = pr.c[0].z;
             st.c_t[0] = pr.c[1].x, st.c_t[1] = pr.c[1].y, st.c_t[2] = pr.c[1].z;

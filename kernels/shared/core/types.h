@@ -335,7 +335,10 @@ typedef struct {
     // snapshot reads the films (taking them out again after it).
     float pending_w;
     uint pending_n;
-    uint pad[2];
+    // 1 when the current state's sample vector is the chain's slot of u_prop, 0 when of u_cur:
+    // an accepted proposal swaps the two slots' roles instead of copying its vector (mlt_step).
+    uint u_in_prop;
+    uint pad;
 } ChainState;
 
 // Per-chain counters, summed by the host: X(name) is counter MLT_STAT_<name>, numbered from 0 in
