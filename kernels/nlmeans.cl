@@ -22,9 +22,10 @@ MLT_FN int nlm_clamp_index(int x, int n) {
     return x < 0 ? 0 : (x >= n ? n - 1 : x);
 }
 
-// d²_c of one channel of one pixel pair (see above).
-MLT_FN float nlm_channel_distance(float up, float uq, float vp, float vq, float k2) {
-    float du = up - uq;
+
+// d²_c of the R, G and B channels of one pixel pair (see above), lane for lane.
+MLT_FN float3 nlm_channel_distance3(float3 up, float3 uq, float3 vp, float3 vq, float k2) {
+    float3 du = up - uq;
     return (du * du - (vp + fmin(vp, vq))) / (1e-10f + k2 * (vp + vq));
 }
 
@@ -45,10 +46,13 @@ MLT_FN float nlm_column_distance(const NlmParams* p, __global const float* guide
     float sum = 0.0f;
     for (int oy = -P; oy <= P; ++oy) {
         int ay = nlm_clamp_index(py + oy, H), by = nlm_clamp_index(qy + oy, H);
-        int a = 3 * (ay * W + ax), b = 3 * (by * W + bx);
-        for (int c = 0; c < 3; ++c)
-            sum += nlm_channel_distance(guide[a + c], guide[b + c], guide_var[a + c],
-                                        guide_var[b + c], k2);
+        // The three channels at once (one vector division), summed in channel order.
+        const float3 d = nlm_channel_distance3(vload3(ay * W + ax, guide), vload3(by * W + bx, guide),
+                                               vload3(ay * W + ax, guide_var),
+                                               vload3(by * W + bx, guide_var), k2);
+        sum += d.x;
+        sum += d.y;
+        sum += d.z;
     }
     return sum;
 }
