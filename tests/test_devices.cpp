@@ -21,6 +21,7 @@
 // Without a rusticl device the cases print a notice and pass: the suite stays green on a machine
 // without mesa-opencl-icd.
 #include "host/cl/kernel_program.h"
+#include "host/rerender/nlmeans.h"
 #include "host/rerender/rerender.h"
 #include "meshio/edit.h"
 #include "tests/support/block_test.h"
@@ -31,6 +32,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <random>
 
 using namespace mltedit;
 
@@ -191,4 +193,41 @@ TEST_CASE("rusticl: a rerender's estimates agree with PoCL", "[devices]") {
     for (size_t i = 0; i < var_with_h.size(); ++i)
         var_with_h[i] = ref.variance[i] + src.variance[i];
     check_blocks(a.reuse_batches, ref.mean, var_with_h);
+}
+
+TEST_CASE("rusticl: the NL-means filter matches the host reference", "[devices]") {
+    // The filter's work-items share patch distances along a row in private arrays
+    // (kernels/nlmeans.cl); on a second OpenCL implementation it must still be the host's
+    // filter, to test_nlmeans' tolerance: 1e-5 of the largest |entry| plus 1e-5 of the value.
+    SecondDevice* d = second_device();
+    if (!d) return;
+    struct Case {
+        int w, h;
+        NlmOptions o;
+    };
+    const Case cases[] = {{37, 23, {}}, {13, 9, {2, 2, 0.7f}}};
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (const Case& c : cases) {
+        INFO(c.w << "x" << c.h << ", window radius " << c.o.window_radius << ", patch radius "
+                 << c.o.patch_radius);
+        const size_t n = (size_t)c.w * c.h;
+        std::vector<float> guide(3 * n), var(3 * n), entries(6 * n);
+        for (size_t i = 0; i < 3 * n; ++i) {
+            guide[i] = u(rng);
+            var[i] = 0.01f * u(rng);
+        }
+        for (float& e : entries)
+            e = 2.0f * u(rng) - 1.0f;
+        const std::vector<float> got =
+            nlmeans_filter(*d->device, d->program(), guide, var, entries, 6, c.w, c.h, c.o);
+        const std::vector<float> ref =
+            nlmeans_filter_reference(guide, var, entries, 6, c.w, c.h, c.o);
+        REQUIRE(got.size() == ref.size());
+        double worst = 0;
+        for (size_t i = 0; i < got.size(); ++i)
+            worst = std::fmax(worst, std::fabs(got[i] - ref[i]) / (1e-5 + 1e-5 * std::fabs(ref[i])));
+        INFO("worst error / tolerance " << worst);
+        CHECK(worst <= 1.0);
+    }
 }
