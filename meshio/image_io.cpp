@@ -19,8 +19,8 @@
 #include <array>
 #include <cctype>
 #include <filesystem>
-#include <optional>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -68,12 +68,12 @@ void set_exr_threads(int threads) {
 }
 
 int exr_threads() {
-    {
-        std::lock_guard<std::mutex> lock(exr_threads_mutex);
-        if (exr_thread_count > 0) return exr_thread_count;
+    std::lock_guard<std::mutex> lock(exr_threads_mutex);
+    if (exr_thread_count == 0) {
+        exr_thread_count = std::max(1, (int)std::thread::hardware_concurrency());
+        Imf::setGlobalThreadCount(exr_thread_count);
     }
-    set_exr_threads((int)std::thread::hardware_concurrency());
-    return exr_threads();
+    return exr_thread_count;
 }
 
 const ImageLayer* Image::find_layer(const std::string& name) const {
