@@ -9,7 +9,8 @@
 # runs bench_pathtrace --repeat 3 (16 spp, maxdepth 5, roulette off) on the Cornell box,
 # veach-mis and coffee with A, then B, in the reverse order every second round (ABBA: this VM's
 # speed drifts within minutes). Prints per case the median paths/s of each, B / A and the rounds
-# B won. BUILD (default build) holds bench_pathtrace; SCENES_DIR the shared scenes.
+# B won (bench/ab_summary.py). BUILD (default build) holds bench_pathtrace; SCENES_DIR the shared
+# scenes.
 #
 #   A_BENCH=old/build/bench_pathtrace B_BENCH=build/bench_pathtrace bench/ab_kernels.sh [ROUNDS]
 #
@@ -44,17 +45,4 @@ for i in $(seq "$N"); do
     done
   done
 done
-python3 - "$RUNS" $ORDER <<'PY'
-import collections, statistics, sys
-runs = collections.defaultdict(dict)
-for line in open(sys.argv[1]):
-    i, c, v, r = line.split()
-    runs[(c, i)][v] = float(r)
-for c in sys.argv[2:]:
-    pairs = [r for (case, _), r in runs.items() if case == c and len(r) == 2]
-    a = statistics.median(p["A"] for p in pairs)
-    b = statistics.median(p["B"] for p in pairs)
-    won = sum(p["B"] > p["A"] for p in pairs)
-    print(f"{c}: A {a / 1e6:.3f} M paths/s, B {b / 1e6:.3f}, B / A {b / a:.3f}, "
-          f"B won {won} of {len(pairs)} rounds")
-PY
+python3 "$HERE/ab_summary.py" "$RUNS" $ORDER

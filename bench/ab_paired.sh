@@ -6,8 +6,9 @@
 # Why: this VM's speed drifts by 10 - 20 % within minutes, so runs one after the other (even in
 # ABBA order, bench/ab_kernels.sh) compare the drift as much as the builds. Here A and B start
 # together, each with one PoCL thread (POCL_MAX_PTHREAD_COUNT=1) pinned to its own core (taskset),
-# and swap cores every round, so a drift hits both alike. Per case it prints the median over
-# rounds of each pair's B / A (the figure to read), its range, and the rounds B won; single
+# and swap cores every round, so a drift hits both alike. Per case (bench/ab_summary.py) it
+# prints the median over rounds of each pair's B / A (the figure to read), its range, and the
+# rounds B won; single
 # pairs stray when one core is disturbed, so read only the medians. An A / A run (the same
 # binary twice) shows the method's own spread. A may be a wrapper script that sets
 # MLTEDIT_KERNEL_DIR, to compare two kernel folders under one build. Needs 2 cores and nothing
@@ -37,26 +38,12 @@ for i in $(seq "$N"); do
       terrain) args="${TERRAIN:?set TERRAIN to the scene of bench/gen_mesh.py} --resolution 256x256 --spp 4" ;;
       *) echo "ab_paired.sh: unknown case $c" >&2; exit 2 ;;
     esac
-    taskset -c $ca "$A" $args --maxdepth 5 --repeat 3 --rr off > "$RUNS/a" 2>&1 &
-    taskset -c $cb "$B" $args --maxdepth 5 --repeat 3 --rr off > "$RUNS/b" 2>&1 &
+    taskset -c $ca "$A" $args --maxdepth 5 --repeat 3 --rr off > "$RUNS/A" 2>&1 &
+    taskset -c $cb "$B" $args --maxdepth 5 --repeat 3 --rr off > "$RUNS/B" 2>&1 &
     wait
-    for v in a b; do
+    for v in A B; do
       echo "$i $c $v $(grep -o 'paths_per_s=[^ ]*' "$RUNS/$v" | cut -d= -f2)" | tee -a "$RUNS/log"
     done
   done
 done
-python3 - "$RUNS/log" $CASES <<'PY'
-import collections, statistics, sys
-runs = collections.defaultdict(dict)
-for line in open(sys.argv[1]):
-    i, c, v, r = line.split()
-    runs[(c, i)][v] = float(r)
-for c in sys.argv[2:]:
-    pairs = [r for (case, _), r in runs.items() if case == c and len(r) == 2]
-    ratios = sorted(p["b"] / p["a"] for p in pairs)
-    a = statistics.median(p["a"] for p in pairs)
-    b = statistics.median(p["b"] for p in pairs)
-    print(f"{c}: A {a / 1e6:.3f} M paths/s, B {b / 1e6:.3f}, median B / A per pair "
-          f"{statistics.median(ratios):.3f} (range {ratios[0]:.3f} - {ratios[-1]:.3f}), "
-          f"B won {sum(p['b'] > p['a'] for p in pairs)} of {len(pairs)} rounds")
-PY
+python3 "$HERE/ab_summary.py" "$RUNS/log" $CASES
