@@ -8,11 +8,10 @@
 # together, each with one PoCL thread (POCL_MAX_PTHREAD_COUNT=1) pinned to its own core (taskset),
 # and swap cores every round, so a drift hits both alike. Per case (bench/ab_summary.py) it
 # prints the median over rounds of each pair's B / A (the figure to read), its range, and the
-# rounds B won; single
-# pairs stray when one core is disturbed, so read only the medians. An A / A run (the same
-# binary twice) shows the method's own spread. A may be a wrapper script that sets
-# MLTEDIT_KERNEL_DIR, to compare two kernel folders under one build. Needs 2 cores and nothing
-# else running.
+# rounds B won; single pairs stray when one core is disturbed, so read only the medians. An
+# A / A run (the same binary twice) shows the method's own spread. A may be a wrapper script
+# that sets MLTEDIT_KERNEL_DIR, to compare two kernel folders under one build. Needs 2 cores
+# and nothing else running.
 #
 # Cases (CASES, default "cornell veach coffee"): the Cornell box 256x256, veach-mis 320x180 and
 # coffee 200x250 (--lenient) at 8 spp, and "terrain" at 256x256 and 4 spp from the scene in
