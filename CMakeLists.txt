@@ -205,3 +205,5 @@ foreach(src ${BENCH_SOURCES})
   add_executable(bench_${name} ${src})
   target_link_libraries(bench_${name} PRIVATE mltedit_rerender)
 endforeach()
+# bench_wavefront reads its kernels from the source tree (a probe, not embedded: bench/README.md).
+target_compile_definitions(bench_wavefront PRIVATE MLTEDIT_BENCH_DIR="${CMAKE_SOURCE_DIR}/bench")
