@@ -7,8 +7,9 @@
 # As bench/ab_paired.sh: A and B start together, each with one PoCL thread
 # (POCL_MAX_PTHREAD_COUNT=1) pinned to its own core, and swap cores every round, so this VM's
 # drift hits both alike; read the medians of the per-round B / A (bench/ab_summary.py). A is
-# always the product (bench_pathtrace --rr off); B is the probe with its shade stage in float8
-# lanes (case simd8) or in scalar work-items (case scalar). The shared Cornell box, 256x256,
+# always the product (bench_pathtrace --rr off); B is the probe: eight paths per work-item with
+# float8 shading (case paths8), the wavefront with a float8 shade stage (simd8) or a scalar one
+# (scalar); SHADES picks the cases. The shared Cornell box, 256x256,
 # 16 spp, maxdepth 5. Then both image means at 64 spp, two threads: the probe's from its own
 # output, the product's from `mltedit render --rr off` (they agree within noise, not in bits).
 # Needs 2 cores and nothing else running.
@@ -23,7 +24,7 @@ trap 'rm -rf "$RUNS"' EXIT
 for i in $(seq "$N"); do
   ca=0 cb=1
   [ $((i % 2)) = 0 ] && ca=1 cb=0
-  for c in simd8 scalar; do
+  for c in ${SHADES:-paths8 simd8 scalar}; do
     POCL_MAX_PTHREAD_COUNT=1 taskset -c $ca "$BUILD/bench_pathtrace" "$SCENE" $ARGS --spp 16 \
       --repeat 3 --rr off > "$RUNS/A" 2>&1 &
     POCL_MAX_PTHREAD_COUNT=1 taskset -c $cb "$BUILD/bench_wavefront" "$SCENE" $ARGS --spp 16 \
@@ -35,7 +36,7 @@ for i in $(seq "$N"); do
     grep -o 'generate_s.*shadow_s=[^ ]*' "$RUNS/B"
   done
 done
-python3 "$HERE/ab_summary.py" "$RUNS/log" simd8 scalar
+python3 "$HERE/ab_summary.py" "$RUNS/log" ${SHADES:-paths8 simd8 scalar}
 echo "probe's mean, 64 spp: $("$BUILD/bench_wavefront" "$SCENE" $ARGS --spp 64 --repeat 1 |
   grep -o 'mean=[^ ]*')"
 "$BUILD/mltedit" render "$SCENE" $ARGS --spp 64 --rr off -q -o "$RUNS/product.exr"

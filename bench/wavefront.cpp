@@ -1,15 +1,19 @@
-// bench_wavefront: issue 12's feasibility probe of SIMD across rays. Path tracing split into
-// wavefront stages (bench/wavefront/wavefront.cl) whose shade stage runs eight paths per
-// work-item in float8 lanes (--shade simd8) or one path per work-item in scalar code (--shade
-// scalar), timed per stage. Not product code: it supports the shared Cornell box's features only
-// (diffuse untextured materials, triangle area lights, no shading normals) and refuses other
-// scenes; bench/ab_wavefront.sh times it against bench_pathtrace, one thread each.
+// bench_wavefront: issue 12's feasibility probe of SIMD across rays (bench/wavefront/wavefront.cl).
+// --shade paths8: eight whole paths per work-item, their rays traced lane by lane with the
+// product's traversal and their vertices shaded in float8 lanes. --shade simd8 and scalar: the
+// same path tracing split into wavefront stages over structure-of-arrays state, the shade stage
+// in float8 lanes or in scalar work-items, timed per stage. Not product code: it supports the
+// shared Cornell box's features only (untextured diffuse materials, triangle area lights of equal
+// power, shading normals equal to the face's) and refuses other scenes; bench/ab_wavefront.sh
+// times it against bench_pathtrace, one thread each.
 //
-//   build/bench_wavefront SCENE [--resolution WxH] [--spp N] [--maxdepth N] [--shade simd8|scalar]
-//                         [--paths-per-pixel K] [--repeat R] [--device D]
+//   build/bench_wavefront SCENE [--resolution WxH] [--spp N] [--maxdepth N]
+//                         [--shade paths8|simd8|scalar] [--paths-per-pixel K] [--repeat R]
+//                         [--device D] [--kernels FILE]
 //
 // Prints one line of key=value figures: paths/s of the fastest repetition, rays per path, the
-// seconds of each stage in it, and the image mean (to compare with `mltedit render --rr off`).
+// seconds of each stage in it (paths8: all in shade_s), and the image mean (to compare with
+// `mltedit render --rr off`).
 #include "host/cl/device.h"
 #include "host/cl/kernel_args.h"
 #include "host/cl/kernel_program.h"
@@ -100,8 +104,10 @@ int main(int argc, char** argv) {
     app.add_option("--resolution", resolution, "WxH");
     app.add_option("--spp", spp, "samples per pixel per repetition");
     app.add_option("--maxdepth", max_depth, "maximum scattering events");
-    app.add_option("--shade", shade, "the shade stage: float8 lanes or scalar work-items")
-        ->check(CLI::IsMember({"simd8", "scalar"}));
+    app.add_option("--shade", shade,
+                   "the shade stage: float8 lanes, scalar work-items, or float8 lanes with all "
+                   "stages of 8 paths in one work-item (no wavefront)")
+        ->check(CLI::IsMember({"simd8", "scalar", "paths8"}));
     app.add_option("--paths-per-pixel", per_pixel, "paths of a pixel in flight in one wave")
         ->check(CLI::Range(1, 64));
     app.add_option("--repeat", repeat, "repetitions (the fastest is reported)");
@@ -134,7 +140,8 @@ int main(int argc, char** argv) {
         cl::Buffer image(ctx, CL_MEM_READ_WRITE, (size_t)n * 3 * sizeof(float));
 
         cl::Kernel kg(program, "wf_generate"), ke(program, "wf_extend"), ko(program, "wf_shadow"),
-            ka(program, "wf_accumulate"), ks(program, shade == "simd8" ? "wf_shade8" : "wf_shade");
+            ka(program, "wf_accumulate"), ks(program, shade == "scalar" ? "wf_shade" : "wf_shade8"),
+            kp(program, "wf_paths8");
         KernelArgs ag(kg);
         ag.scene(ds);
         const size_t sample_arg = ag.index_of_next() + 1;
@@ -157,6 +164,13 @@ int main(int argc, char** argv) {
         as.value<uint32_t>(n).buffer<float>(state).buffer<uint32_t>(prim_hit);
         as.buffer<uint32_t>(flags).done();
 
+        KernelArgs ap(kp);
+        ap.scene(ds);
+        const size_t paths_sample_arg = ap.index_of_next() + 1;
+        ap.value<uint32_t>(0).value<uint32_t>(0).value<uint32_t>(n).buffer<float>(state);
+        ap.buffer<uint32_t>(prim_hit).buffer<uint32_t>(flags).buffer<uint32_t>(rays);
+        ap.buffer<float>(image).done();
+
         double best = 0, stage_best[4] = {0, 0, 0, 0};
         for (int rep = 0; rep < std::max(repeat, 1); ++rep) {
             device.queue().enqueueFillBuffer(image, 0.0f, 0, (size_t)n * 3 * sizeof(float));
@@ -170,14 +184,18 @@ int main(int argc, char** argv) {
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
             };
             auto t0 = std::chrono::steady_clock::now();
-            for (int s = 0; s < spp; s += per_pixel) {
+            for (int s = 0; s < spp && shade == "paths8"; s += per_pixel) {
+                ap.reset(paths_sample_arg, (uint32_t)s);
+                timed(2, [&] { run_kernel_1d(device, kp, n / 8); });
+            }
+            for (int s = 0; s < spp && shade != "paths8"; s += per_pixel) {
                 ag.reset(sample_arg, (uint32_t)s);
                 as.reset(shade_sample_arg, (uint32_t)s);
                 timed(0, [&] { run_kernel_1d(device, kg, n); });
                 for (uint32_t b = 0; b <= host.info.max_depth; ++b) {
                     as.reset(shade_sample_arg + 1, b);
                     timed(1, [&] { run_kernel_1d(device, ke, n); });
-                    timed(2, [&] { run_kernel_1d(device, ks, shade == "simd8" ? n / 8 : n); });
+                    timed(2, [&] { run_kernel_1d(device, ks, shade == "scalar" ? n : n / 8); });
                     timed(3, [&] { run_kernel_1d(device, ko, n); });
                 }
                 timed(0, [&] { run_kernel_1d(device, ka, n); });

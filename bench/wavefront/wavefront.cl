@@ -1,8 +1,9 @@
 // bench/wavefront/wavefront.cl: a feasibility probe for issue 12, not product code. Path tracing
-// split into generate / extend / shade / shadow / accumulate kernels over structure-of-arrays
-// state, so that the shade stage can be SIMD across rays: eight paths per work-item in float8
-// lanes (wf_shade8), or one path per work-item in plain scalar arithmetic (wf_shade), the form
-// PoCL's work-group vectoriser would have to vectorise by itself.
+// with its shading SIMD across rays: eight paths per work-item in float8 lanes. wf_paths8 runs
+// all of eight paths in one work-item (rays traced lane by lane, vertices shaded together); the
+// other kernels are the same stages as a wavefront over structure-of-arrays state, with the
+// shade stage in float8 lanes (wf_shade8) or one path per work-item in plain scalar arithmetic
+// (wf_shade), the form PoCL's work-group vectoriser would have to vectorise by itself.
 //
 // Only what the shared Cornell box needs: triangles without shading normals, untextured diffuse
 // materials, triangle area lights of equal selection probability, no other lights, one scene,
@@ -49,11 +50,11 @@
 #endif
 #define S(f) st[(size_t)(f) * n + i]
 
-__kernel void wf_generate(MLT_SCENE_KERNEL_ARGS, uint seed, uint sample, uint n,
-                          __global float* st, __global uint* prim_hit, __global uint* flags) {
-    uint i = get_global_id(0);
-    if (i >= n) return;
-    SceneView sc = MLT_SCENE_VIEW();
+MLT_FN void wf_generate_one(const SceneView* scp, uint seed, uint sample, uint n,
+                            __global float* st, __global uint* prim_hit, __global uint* flags,
+                            uint i) {
+    const SceneInfo info = scp->info;
+    SceneView sc = *scp;
     const uint npix = info.width * info.height, pix = i % npix;
     ulong key = rng_key(MLT_RNG_PATH_TRACE, seed, pix, sample + i / npix);
     float2 raster = (float2)((float)(pix % info.width) + hash_uniform(key, 0u),
@@ -68,12 +69,11 @@ __kernel void wf_generate(MLT_SCENE_KERNEL_ARGS, uint seed, uint sample, uint n,
     prim_hit[i] = 0xffffffffu;
 }
 
-__kernel void wf_extend(MLT_SCENE_KERNEL_ARGS, uint n, __global float* st,
-                        __global uint* prim_hit, __global const uint* flags,
-                        __global uint* rays) {
-    uint i = get_global_id(0);
-    if (i >= n || !(flags[i] & 1u)) return;
-    SceneView sc = MLT_SCENE_VIEW();
+MLT_FN void wf_extend_one(const SceneView* scp, uint n, __global float* st,
+                          __global uint* prim_hit, __global const uint* flags,
+                          __global uint* rays, uint i) {
+    if (!(flags[i] & 1u)) return;
+    const SceneView sc = *scp;
     Ray r;
     r.o = (float3)(S(WF_OX), S(WF_OY), S(WF_OZ));
     r.d = (float3)(S(WF_DX), S(WF_DY), S(WF_DZ));
@@ -88,11 +88,10 @@ __kernel void wf_extend(MLT_SCENE_KERNEL_ARGS, uint n, __global float* st,
     }
 }
 
-__kernel void wf_shadow(MLT_SCENE_KERNEL_ARGS, uint n, __global float* st,
-                        __global uint* flags, __global uint* rays) {
-    uint i = get_global_id(0);
-    if (i >= n || !(flags[i] & 2u)) return;
-    SceneView sc = MLT_SCENE_VIEW();
+MLT_FN void wf_shadow_one(const SceneView* scp, uint n, __global float* st,
+                          __global uint* flags, __global uint* rays, uint i) {
+    if (!(flags[i] & 2u)) return;
+    const SceneView sc = *scp;
     flags[i] &= ~2u;
     rays[i] += 1u;
     Ray r;
@@ -263,9 +262,7 @@ __kernel void wf_shade(__global const Primitive* prims, __global const Vertex* v
     flags[i] = (cont ? 1u : 0u) | (g > 0.0f ? 2u : 0u);
 }
 
-__kernel void wf_accumulate(uint n, __global const float* st, __global float* image) {
-    uint i = get_global_id(0);
-    if (i >= n) return;
+MLT_FN void wf_accumulate_one(uint n, __global const float* st, __global float* image, uint i) {
     image[3 * i + 0] += S(WF_LR);
     image[3 * i + 1] += S(WF_LG);
     image[3 * i + 2] += S(WF_LB);
@@ -314,13 +311,11 @@ inline void wf_sincos8(float8 u, float8* s_out, float8* c_out) {
 #define L8(f) vload8(0, st + (size_t)(f) * n + i0)
 #define W8(f, x) vstore8((x), 0, st + (size_t)(f) * n + i0)
 
-__kernel void wf_shade8(__global const Primitive* prims, __global const Vertex* verts,
-                        __global const Light* lights, __global const Material* materials,
-                        uint num_lights, uint seed, uint sample, uint bounce, uint max_depth,
-                        uint n, __global float* st, __global const uint* prim_hit,
-                        __global uint* flags) {
-    const uint i0 = 8u * get_global_id(0);
-    if (i0 >= n) return; // n is a multiple of 8
+MLT_FN void wf_shade8_at(__global const Primitive* prims, __global const Vertex* verts,
+                         __global const Light* lights, __global const Material* materials,
+                         uint num_lights, uint seed, uint sample, uint bounce, uint max_depth,
+                         uint n, __global float* st, __global const uint* prim_hit,
+                         __global uint* flags, uint i0) {
     const uint8 fl = vload8(0, flags + i0);
     const uint8 ph_raw = vload8(0, prim_hit + i0);
     const int8 alive = convert_int8((fl & 1u) != 0u);
@@ -466,4 +461,65 @@ __kernel void wf_shade8(__global const Primitive* prims, __global const Vertex* 
     const uint8 out = select((uint8)(0u), (uint8)(1u), convert_uint8(cont)) |
                       select((uint8)(0u), (uint8)(2u), convert_uint8(g > 0.0f));
     vstore8(out, 0, flags + i0);
+}
+
+// ---- the kernels: each stage over all paths, and all stages for 8 paths in one work-item ----
+__kernel void wf_generate(MLT_SCENE_KERNEL_ARGS, uint seed, uint sample, uint n,
+                          __global float* st, __global uint* prim_hit, __global uint* flags) {
+    uint i = get_global_id(0);
+    SceneView sc = MLT_SCENE_VIEW();
+    if (i < n) wf_generate_one(&sc, seed, sample, n, st, prim_hit, flags, i);
+}
+
+__kernel void wf_extend(MLT_SCENE_KERNEL_ARGS, uint n, __global float* st,
+                        __global uint* prim_hit, __global const uint* flags,
+                        __global uint* rays) {
+    uint i = get_global_id(0);
+    SceneView sc = MLT_SCENE_VIEW();
+    if (i < n) wf_extend_one(&sc, n, st, prim_hit, flags, rays, i);
+}
+
+__kernel void wf_shadow(MLT_SCENE_KERNEL_ARGS, uint n, __global float* st,
+                        __global uint* flags, __global uint* rays) {
+    uint i = get_global_id(0);
+    SceneView sc = MLT_SCENE_VIEW();
+    if (i < n) wf_shadow_one(&sc, n, st, flags, rays, i);
+}
+
+__kernel void wf_accumulate(uint n, __global const float* st, __global float* image) {
+    uint i = get_global_id(0);
+    if (i < n) wf_accumulate_one(n, st, image, i);
+}
+
+__kernel void wf_shade8(__global const Primitive* prims, __global const Vertex* verts,
+                        __global const Light* lights, __global const Material* materials,
+                        uint num_lights, uint seed, uint sample, uint bounce, uint max_depth,
+                        uint n, __global float* st, __global const uint* prim_hit,
+                        __global uint* flags) {
+    const uint i0 = 8u * get_global_id(0);
+    if (i0 < n) // n is a multiple of 8
+        wf_shade8_at(prims, verts, lights, materials, num_lights, seed, sample, bounce,
+                     max_depth, n, st, prim_hit, flags, i0);
+}
+
+// Eight whole paths per work-item, no wavefront: each ray traced lane by lane, each vertex
+// shaded in float8 lanes, the state in the same arrays (hot in cache: 26 x 8 floats).
+__kernel void wf_paths8(MLT_SCENE_KERNEL_ARGS, uint seed, uint sample, uint n,
+                        __global float* st, __global uint* prim_hit, __global uint* flags,
+                        __global uint* rays, __global float* image) {
+    const uint i0 = 8u * get_global_id(0);
+    if (i0 >= n) return;
+    SceneView sc = MLT_SCENE_VIEW();
+    for (uint k = 0; k < 8u; ++k)
+        wf_generate_one(&sc, seed, sample, n, st, prim_hit, flags, i0 + k);
+    for (uint b = 0; b <= info.max_depth; ++b) {
+        for (uint k = 0; k < 8u; ++k)
+            wf_extend_one(&sc, n, st, prim_hit, flags, rays, i0 + k);
+        wf_shade8_at(sc.prims, sc.verts, sc.lights, sc.materials_s, info.num_lights, seed,
+                     sample, b, info.max_depth, n, st, prim_hit, flags, i0);
+        for (uint k = 0; k < 8u; ++k)
+            wf_shadow_one(&sc, n, st, flags, rays, i0 + k);
+    }
+    for (uint k = 0; k < 8u; ++k)
+        wf_accumulate_one(n, st, image, i0 + k);
 }
