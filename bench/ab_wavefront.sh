@@ -9,8 +9,9 @@
 # drift hits both alike; read the medians of the per-round B / A (bench/ab_summary.py). A is
 # always the product (bench_pathtrace --rr off); B is the probe: eight paths per work-item with
 # float8 shading (case paths8), the wavefront with a float8 shade stage (simd8) or a scalar one
-# (scalar); SHADES picks the cases. The shared Cornell box, 256x256,
-# 16 spp, maxdepth 5. Then both image means at 64 spp, two threads: the probe's from its own
+# (scalar); SHADES picks the cases. The shared Cornell box (SCENE), 256x256 (RESOLUTION),
+# 16 spp, maxdepth 5; EDIT applies an edit to it in both (the probe handles untextured diffuse
+# materials and isotropic rough conductors). Then both image means at 64 spp, two threads: the probe's from its own
 # output, the product's from `mltedit render --rr off` (they agree within noise, not in bits).
 # Needs 2 cores and nothing else running.
 set -euo pipefail
@@ -18,7 +19,7 @@ N=${1:-6}
 BUILD=${2:-build}
 HERE=$(cd "$(dirname "$0")" && pwd)
 SCENE=${SCENE:-$HERE/../../shared/scenes/cornell-box/scene-v4.pbrt}
-ARGS="--resolution 256x256 --maxdepth 5"
+ARGS="--resolution ${RESOLUTION:-256x256} --maxdepth 5${EDIT:+ --edit $EDIT}"
 RUNS=$(mktemp -d)
 trap 'rm -rf "$RUNS"' EXIT
 for i in $(seq "$N"); do

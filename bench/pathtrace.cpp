@@ -2,7 +2,7 @@
 // (cold and from the binary cache) for one scene, on one OpenCL device.
 //
 //   build/bench_pathtrace SCENE [--resolution WxH] [--spp N] [--maxdepth N] [--device D] [--repeat
-//   R]
+//   R] [--edit EDIT]
 //
 // Prints one line of key=value figures with the device and thread count, for bench/README.md's
 // table (bench/run_throughput.py runs the standard cases).
@@ -10,6 +10,7 @@
 #include "host/cl/kernel_program.h"
 #include "host/render/path_tracer.h"
 #include "host/upload/scene_setup.h"
+#include "meshio/edit.h"
 #include "meshio/scene_desc.h"
 
 #include <CLI/CLI.hpp>
@@ -39,6 +40,9 @@ int main(int argc, char** argv) {
     app.add_option("--rr", rr, "Russian roulette (the product's default for path tracing: on)")
         ->check(CLI::IsMember({"on", "off"}));
     app.add_flag("--lenient", lenient, "downgrade unsupported scene features to warnings");
+    std::string edit;
+    app.add_option("--edit", edit, "render the scene with this edit applied (T)")
+        ->check(CLI::ExistingFile);
     CLI11_PARSE(app, argc, argv);
     try {
         SceneOverrides ov;
@@ -46,6 +50,7 @@ int main(int argc, char** argv) {
             throw std::runtime_error("--resolution: expected WxH");
         ov.max_depth = max_depth;
         SceneDesc scene = load_scene(scene_path, LoadOptions{lenient});
+        if (!edit.empty()) scene = apply_edit(scene, edit, LoadOptions{lenient});
         HostScene host = prepare_scene(scene, nullptr, ov);
         Device device(device_spec);
 

@@ -3,13 +3,13 @@
 // product's traversal and their vertices shaded in float8 lanes. --shade simd8 and scalar: the
 // same path tracing split into wavefront stages over structure-of-arrays state, the shade stage
 // in float8 lanes or in scalar work-items, timed per stage. Not product code: it supports the
-// shared Cornell box's features only (untextured diffuse materials, triangle area lights of equal
-// power, shading normals equal to the face's) and refuses other scenes; bench/ab_wavefront.sh
-// times it against bench_pathtrace, one thread each.
+// Cornell boxes' features only (untextured diffuse materials, isotropic rough conductors in the
+// float8 forms, triangle area lights of equal power, shading normals equal to the face's) and
+// refuses other scenes; bench/ab_wavefront.sh times it against bench_pathtrace, one thread each.
 //
 //   build/bench_wavefront SCENE [--resolution WxH] [--spp N] [--maxdepth N]
 //                         [--shade paths8|simd8|scalar] [--paths-per-pixel K] [--repeat R]
-//                         [--device D] [--kernels FILE]
+//                         [--device D] [--kernels FILE] [--edit EDIT]
 //
 // Prints one line of key=value figures: paths/s of the fastest repetition, rays per path, the
 // seconds of each stage in it (paths8: all in shade_s), and the image mean (to compare with
@@ -19,6 +19,7 @@
 #include "host/cl/kernel_program.h"
 #include "host/cl/kernel_sources.h"
 #include "host/upload/scene_setup.h"
+#include "meshio/edit.h"
 #include "meshio/scene_desc.h"
 
 #include <CLI/CLI.hpp>
@@ -65,9 +66,15 @@ void check_supported(const HostScene& host) {
         if (l.type != MLT_LIGHT_AREA || l.shape != MLT_AREA_TRIANGLE ||
             l.select_prob != host.lights[0].select_prob)
             throw std::runtime_error("the probe supports triangle area lights of equal power only");
-    for (const Material& m : host.materials_s)
-        if (m.type != MLT_MAT_DIFFUSE || m.tex_reflectance != 0)
-            throw std::runtime_error("the probe supports untextured diffuse materials only");
+    for (const Material& m : host.materials_s) {
+        const bool diffuse = m.type == MLT_MAT_DIFFUSE && m.tex_reflectance == 0;
+        const bool rough_conductor = m.type == MLT_MAT_CONDUCTOR && m.tex_alpha_x == 0 &&
+                                     m.tex_alpha_y == 0 && m.alpha_x == m.alpha_y &&
+                                     m.alpha_x >= MLT_SMOOTH_ALPHA;
+        if (!diffuse && !rough_conductor)
+            throw std::runtime_error("the probe supports untextured diffuse materials and "
+                                     "isotropic rough conductors only");
+    }
     // Shading normals are ignored, so they must be the face's own (a flat mesh's).
     const auto& v = host.geometry.vertices;
     for (const Primitive& p : host.geometry.prims) {
@@ -113,6 +120,9 @@ int main(int argc, char** argv) {
     app.add_option("--repeat", repeat, "repetitions (the fastest is reported)");
     app.add_option("--device", device_spec, "OpenCL device");
     app.add_option("--kernels", kernel_file, "the probe's kernel file");
+    std::string edit;
+    app.add_option("--edit", edit, "render the scene with this edit applied (T)")
+        ->check(CLI::ExistingFile);
     CLI11_PARSE(app, argc, argv);
     try {
         SceneOverrides ov;
@@ -121,8 +131,16 @@ int main(int argc, char** argv) {
         ov.max_depth = max_depth;
         if (spp % per_pixel != 0)
             throw std::runtime_error("--spp must be a multiple of --paths-per-pixel");
-        HostScene host = prepare_scene(load_scene(scene_path, LoadOptions{false}), nullptr, ov);
+        SceneDesc desc = load_scene(scene_path, LoadOptions{false});
+        if (!edit.empty()) desc = apply_edit(desc, edit, LoadOptions{false});
+        HostScene host = prepare_scene(desc, nullptr, ov);
         check_supported(host);
+        // The shade stage is compiled with the material types the scene has.
+        bool has_conductor = false;
+        for (const Material& m : host.materials_s)
+            has_conductor |= m.type == MLT_MAT_CONDUCTOR;
+        if (has_conductor && shade == "scalar")
+            throw std::runtime_error("--shade scalar supports diffuse materials only");
         const uint32_t pixels = host.info.width * host.info.height;
         const uint32_t n = pixels * (uint32_t)per_pixel;
         if (n % 8 != 0) throw std::runtime_error("the probe needs a multiple of 8 paths per wave");
@@ -130,7 +148,9 @@ int main(int argc, char** argv) {
         Device device(device_spec);
         cl::Program program =
             device.build_program(probe_source(kernel_file),
-                                 fmt::format("-cl-kernel-arg-info -DWF_K={}u", per_pixel), nullptr);
+                                 fmt::format("-cl-kernel-arg-info -DWF_K={}u -DWF_CONDUCTOR={}",
+                                             per_pixel, has_conductor ? 1 : 0),
+                                 nullptr);
         DeviceScene ds = upload_scene(device, host);
         const cl::Context& ctx = device.context();
         cl::Buffer state(ctx, CL_MEM_READ_WRITE, (size_t)n * kStateFields * sizeof(float));

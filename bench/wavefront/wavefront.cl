@@ -5,9 +5,10 @@
 // shade stage in float8 lanes (wf_shade8) or one path per work-item in plain scalar arithmetic
 // (wf_shade), the form PoCL's work-group vectoriser would have to vectorise by itself.
 //
-// Only what the shared Cornell box needs: triangles without shading normals, untextured diffuse
-// materials, triangle area lights of equal selection probability, no other lights, one scene,
-// no Russian roulette. bench/wavefront.cpp refuses other scenes. The estimator is trace_path's
+// Only what the Cornell boxes need: triangles whose shading normals are the face's, untextured
+// diffuse materials, isotropic rough conductors (in wf_shade8 only, compiled in with
+// -DWF_CONDUCTOR=1), triangle area lights of equal selection probability, no other lights, one
+// scene, no Russian roulette. bench/wavefront.cpp refuses other scenes. The estimator is trace_path's
 // (next-event estimation and BSDF sampling, balance heuristic; ALGORITHM.md §2) with the
 // same primary-sample dimensions, so its mean agrees with `mltedit render --rr off` within
 // noise, but not its bits: the operations run in another order. Extend and shadow call the
@@ -45,6 +46,9 @@
 #define WF_SG 24
 #define WF_SB 25
 #define WF_FIELDS 26
+#ifndef WF_CONDUCTOR
+#define WF_CONDUCTOR 0
+#endif
 #ifndef WF_K
 #define WF_K 1u
 #endif
@@ -311,6 +315,94 @@ inline void wf_sincos8(float8 u, float8* s_out, float8* c_out) {
 #define L8(f) vload8(0, st + (size_t)(f) * n + i0)
 #define W8(f, x) vstore8((x), 0, st + (size_t)(f) * n + i0)
 
+// Conductor Fresnel of one channel (fresnel.h's fr_complex_rgb, lane-wide).
+inline float8 wf_fr_complex8(float8 cos_i, float8 eta, float8 k) {
+    const float tiny = 1.17549435e-38f;
+    const float8 c = clamp(cos_i, 0.0f, 1.0f);
+    const float8 c2 = c * c, s2 = 1.0f - c2;
+    const float8 eta2 = eta * eta;
+    const float8 four_e2k2 = 4.0f * eta2 * (k * k);
+    const float8 t0 = eta2 - k * k - s2;
+    const float8 a2b2 = sqrt(t0 * t0 + four_e2k2);
+    const float8 p = a2b2 + fabs(t0);
+    const float8 a = sqrt(0.5f * (2.0f * fmax(t0, 0.0f) + four_e2k2 / fmax(p, tiny)));
+    const float8 t1 = a2b2 + c2;
+    const float8 t2 = (2.0f * c) * a;
+    const float8 rs = (t1 - t2) / fmax(t1 + t2, tiny);
+    const float8 t3 = c2 * a2b2 + s2 * s2;
+    const float8 t4 = s2 * t2;
+    const float8 rp = rs * (1.0f - 2.0f * t4 / fmax(t3 + t4, tiny));
+    return 0.5f * (rs + rp);
+}
+
+// GGX D, G and the visible-normal pdf (microfacet.h), lane-wide, for wo, wi in the local frame.
+inline float8 wf_ggx_r8(float8 ax, float8 ay, float8 x, float8 y, float8 z) {
+    const float8 sx = ax * x, sy = ay * y;
+    return sqrt(sx * sx + sy * sy + z * z);
+}
+
+// A rough conductor's f (rgb) and pdf for local wo, wi (conductor_lobe_eval); zero where invalid.
+inline void wf_conductor_eval8(float8 ax, float8 ay, float8 er, float8 eg, float8 eb, float8 kr,
+                               float8 kg, float8 kb, float8 ox, float8 oy, float8 oz, float8 ix,
+                               float8 iy, float8 iz, float8* fr, float8* fg, float8* fb,
+                               float8* pdf) {
+    const float8 hx = ox + ix, hy = oy + iy, hz = oz + iz;
+    const float8 h2 = hx * hx + hy * hy + hz * hz;
+    float8 ilen = 1.0f / sqrt(h2);
+    ilen = select(ilen, -ilen, hz < 0.0f); // wm on the +z side
+    const float8 mx = hx * ilen, my = hy * ilen, mz = hz * ilen;
+    const float8 cos_om = fabs(ox * mx + oy * my + oz * mz);
+    const float8 zo = fabs(oz), zi = fabs(iz);
+    const float8 dx = mx / ax, dy = my / ay;
+    const float8 ds = dx * dx + dy * dy + mz * mz;
+    const float8 D = 1.0f / (MLT_PI * ax * ay * ds * ds);
+    const float8 ro = wf_ggx_r8(ax, ay, ox, oy, oz), ri = wf_ggx_r8(ax, ay, ix, iy, iz);
+    const float8 gden = zi * ro + zo * ri;
+    const float8 G = select((float8)(0.0f), 2.0f * zo * zi / gden, gden > 0.0f);
+    const int8 ok = (oz * iz > 0.0f) & (h2 > 0.0f) & (cos_om > 0.0f);
+    const float8 scale = D * G / (4.0f * zo * zi);
+    *fr = select((float8)(0.0f), wf_fr_complex8(cos_om, er, kr) * scale, ok);
+    *fg = select((float8)(0.0f), wf_fr_complex8(cos_om, eg, kg) * scale, ok);
+    *fb = select((float8)(0.0f), wf_fr_complex8(cos_om, eb, kb) * scale, ok);
+    const float8 vden = zo + ro;
+    const float8 vis = select((float8)(0.0f), 2.0f / vden * D * cos_om, vden > 0.0f);
+    *pdf = select((float8)(0.0f), vis / (4.0f * cos_om), ok);
+}
+
+// ggx_sample_wm then the reflection of wo about it (conductor_lobe_sample), lane-wide.
+inline void wf_conductor_sample8(float8 ax, float8 ay, float8 ox, float8 oy, float8 oz, float8 u1,
+                                 float8 u2, float8* ix, float8* iy, float8* iz) {
+    float8 whx = ax * ox, why = ay * oy, whz = oz;
+    const float8 iwl = 1.0f / sqrt(whx * whx + why * why + whz * whz);
+    whx *= iwl; why *= iwl; whz *= iwl;
+    const int8 neg = whz < 0.0f;
+    whx = select(whx, -whx, neg); why = select(why, -why, neg); whz = select(whz, -whz, neg);
+    const int8 up = whz < 0.99999f;
+    const float8 cl = 1.0f / sqrt(why * why + whx * whx);
+    const float8 t1x = select((float8)(1.0f), -why * cl, up);
+    const float8 t1y = select((float8)(0.0f), whx * cl, up);
+    const float8 t1z = (float8)(0.0f);
+    const float8 t2x = why * t1z - whz * t1y, t2y = whz * t1x - whx * t1z, t2z = whx * t1y - why * t1x;
+    const float8 r = sqrt(u1);
+    float8 sn, cs;
+    wf_sincos8(u2, &sn, &cs);
+    const float8 px = r * cs, py0 = r * sn;
+    const float8 h = sqrt(fmax(0.0f, 1.0f - px * px));
+    const float8 s = 0.5f * (1.0f + whz);
+    const float8 py = (1.0f - s) * h + s * py0;
+    const float8 pz = sqrt(fmax(0.0f, 1.0f - px * px - py * py));
+    const float8 nhx = t1x * px + t2x * py + whx * pz;
+    const float8 nhy = t1y * px + t2y * py + why * pz;
+    const float8 nhz = t1z * px + t2z * py + whz * pz;
+    float8 mx = ax * nhx, my = ay * nhy, mz = fmax(1e-6f, nhz);
+    const float8 iml = 1.0f / sqrt(mx * mx + my * my + mz * mz);
+    mx *= iml; my *= iml; mz *= iml;
+    const float8 d2 = 2.0f * (ox * mx + oy * my + oz * mz);
+    *ix = -ox + d2 * mx;
+    *iy = -oy + d2 * my;
+    *iz = -oz + d2 * mz;
+}
+
 MLT_FN void wf_shade8_at(__global const Primitive* prims, __global const Vertex* verts,
                          __global const Light* lights, __global const Material* materials,
                          uint num_lights, uint seed, uint sample, uint bounce, uint max_depth,
@@ -374,8 +466,35 @@ MLT_FN void wf_shade8_at(__global const Primitive* prims, __global const Vertex*
 #define MG(k) materials[k].reflectance[1]
 #define MB(k) materials[k].reflectance[2]
     const float8 Rr = WF_G8(MR, pmat), Rg = WF_G8(MG, pmat), Rb = WF_G8(MB, pmat);
+    // Rough conductor lanes (isotropic, untextured: bench/wavefront.cpp checks), the rest diffuse.
+#define MTYPE(k) materials[k].type
+#define MAX_(k) materials[k].alpha_x
+#define MAY_(k) materials[k].alpha_y
+#define MER(k) materials[k].cond_eta[0]
+#define MEG(k) materials[k].cond_eta[1]
+#define MEB(k) materials[k].cond_eta[2]
+#define MKR(k) materials[k].cond_k[0]
+#define MKG(k) materials[k].cond_k[1]
+#define MKB(k) materials[k].cond_k[2]
+    // The conductor's code is compiled in only for scenes that have one (WF_CONDUCTOR, from the
+    // host): with it, a scene of diffuse lanes alone ran 0.83x as fast (bench/results).
+#if WF_CONDUCTOR
+    const int8 is_cond = convert_int8(WF_G8U(MTYPE, pmat) == (uint8)(MLT_MAT_CONDUCTOR));
+    const int any_cond = any(is_cond);
+#else
+    const int8 is_cond = (int8)(0);
+    const int any_cond = 0;
+#endif
     const float8 side = select((float8)(-1.0f), (float8)(1.0f), cos_o >= 0.0f);
     const float8 snx = nx * side, sny = ny * side, snz = nz * side;
+    // The shading frame about the normal on wo's side (vecmath.h's frame_from_normal).
+    const float8 sign = select((float8)(-1.0f), (float8)(1.0f), snz >= 0.0f);
+    const float8 a = -1.0f / (sign + snz);
+    const float8 b = snx * sny * a;
+    const float8 fsx = 1.0f + sign * snx * snx * a, fsy = sign * b, fsz = -sign * snx;
+    const float8 ftx = b, fty = sign + sny * sny * a, ftz = -sny;
+    const float8 wox = -(dx * fsx + dy * fsy + dz * fsz), woy = -(dx * ftx + dy * fty + dz * ftz);
+    const float8 woz = -(dx * snx + dy * sny + dz * snz);
     const uint npix = n / WF_K;
     const uint8 iv = (uint8)(i0) + (uint8)(0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u);
     const ulong8 key = wf_key8(seed, iv % npix, (uint8)(sample) + iv / npix);
@@ -414,9 +533,27 @@ MLT_FN void wf_shade8_at(__global const Primitive* prims, __global const Vertex*
     const float8 cos_i = wx * snx + wy * sny + wz * snz;
     const int8 emits_l = (WF_G8(LTWO, li) > 0.0f) | (cos_l > 0.0f);
     const float8 light_pdf = WF_G8(LSEL, li) * dist2 / fabs(cos_l);
-    const float8 bsdf_pdf_l = fmax(cos_i, 0.0f) * MLT_INV_PI;
+    float8 nfr = Rr * MLT_INV_PI, nfg = Rg * MLT_INV_PI, nfb = Rb * MLT_INV_PI;
+    float8 bsdf_pdf_l = fmax(cos_i, 0.0f) * MLT_INV_PI;
+    float8 cax = (float8)(1.0f), cay = (float8)(1.0f), cer = 0.0f, ceg = 0.0f, ceb = 0.0f,
+           ckr = 0.0f, ckg = 0.0f, ckb = 0.0f;
+    if (any_cond) {
+        const uint8 cm = select((uint8)(0u), pmat, convert_uint8(is_cond));
+        cax = select((float8)(1.0f), WF_G8(MAX_, cm), is_cond);
+        cay = select((float8)(1.0f), WF_G8(MAY_, cm), is_cond);
+        cer = WF_G8(MER, cm), ceg = WF_G8(MEG, cm), ceb = WF_G8(MEB, cm);
+        ckr = WF_G8(MKR, cm), ckg = WF_G8(MKG, cm), ckb = WF_G8(MKB, cm);
+        const float8 wix = wx * fsx + wy * fsy + wz * fsz, wiy = wx * ftx + wy * fty + wz * ftz;
+        float8 cfr, cfg, cfb, cpdf;
+        wf_conductor_eval8(cax, cay, cer, ceg, ceb, ckr, ckg, ckb, wox, woy, woz, wix, wiy,
+                           cos_i, &cfr, &cfg, &cfb, &cpdf);
+        nfr = select(nfr, cfr, is_cond);
+        nfg = select(nfg, cfg, is_cond);
+        nfb = select(nfb, cfb, is_cond);
+        bsdf_pdf_l = select(bsdf_pdf_l, cpdf, is_cond);
+    }
     const int8 nee_ok = scatter & (cos_i > 0.0f) & (dist > 0.0f) & (fabs(cos_l) > 0.0f) & emits_l;
-    const float8 g = select((float8)(0.0f), cos_i * MLT_INV_PI / (light_pdf + bsdf_pdf_l), nee_ok);
+    const float8 g = select((float8)(0.0f), cos_i / (light_pdf + bsdf_pdf_l), nee_ok);
     const float8 sgo_l = select((float8)(1.0f), (float8)(-1.0f), (nx * wx + ny * wy + nz * wz) < 0.0f);
     const float8 sox = wf_offset8(px, nx * sgo_l), soy = wf_offset8(py, ny * sgo_l), soz = wf_offset8(pz, nz * sgo_l);
     const float8 sgl = select((float8)(1.0f), (float8)(-1.0f), (lnx * wx + lny * wy + lnz * wz) > 0.0f);
@@ -429,12 +566,23 @@ MLT_FN void wf_shade8_at(__global const Primitive* prims, __global const Vertex*
     const float8 r = sqrt(v1);
     float8 sn, cs;
     wf_sincos8(v2, &sn, &cs);
-    const float8 lx = r * cs, ly = r * sn, lz = sqrt(fmax(0.0f, 1.0f - v1));
-    const float8 sign = select((float8)(-1.0f), (float8)(1.0f), snz >= 0.0f);
-    const float8 a = -1.0f / (sign + snz);
-    const float8 b = snx * sny * a;
-    const float8 fsx = 1.0f + sign * snx * snx * a, fsy = sign * b, fsz = -sign * snx;
-    const float8 ftx = b, fty = sign + sny * sny * a, ftz = -sny;
+    float8 lx = r * cs, ly = r * sn, lz = sqrt(fmax(0.0f, 1.0f - v1));
+    float8 wr = Rr, wg = Rg, wb = Rb, spdf = lz * MLT_INV_PI; // diffuse: f cos / pdf = R
+    if (any_cond) {
+        float8 cx, cy, cz, cfr, cfg, cfb, cpdf;
+        wf_conductor_sample8(cax, cay, wox, woy, woz, v1, v2, &cx, &cy, &cz);
+        wf_conductor_eval8(cax, cay, cer, ceg, ceb, ckr, ckg, ckb, wox, woy, woz, cx, cy, cz,
+                           &cfr, &cfg, &cfb, &cpdf);
+        const int8 cok = (cz > 0.0f) & (cpdf > 0.0f);
+        const float8 cw = select((float8)(0.0f), cz / cpdf, cok);
+        lx = select(lx, cx, is_cond);
+        ly = select(ly, cy, is_cond);
+        lz = select(lz, select((float8)(0.0f), cz, cok), is_cond);
+        wr = select(wr, cfr * cw, is_cond);
+        wg = select(wg, cfg * cw, is_cond);
+        wb = select(wb, cfb * cw, is_cond);
+        spdf = select(spdf, cpdf, is_cond);
+    }
     float8 ux = fsx * lx + ftx * ly + snx * lz;
     float8 uy = fsy * lx + fty * ly + sny * lz;
     float8 uz = fsz * lx + ftz * ly + snz * lz;
@@ -443,9 +591,9 @@ MLT_FN void wf_shade8_at(__global const Primitive* prims, __global const Vertex*
     const float8 sgo = select((float8)(1.0f), (float8)(-1.0f), (nx * ux + ny * uy + nz * uz) < 0.0f);
     const int8 cont = scatter & (lz > 0.0f);
 
-    W8(WF_SR, tr * Rr * WF_G8(LR, li) * g);
-    W8(WF_SG, tg * Rg * WF_G8(LG, li) * g);
-    W8(WF_SB, tb * Rb * WF_G8(LB, li) * g);
+    W8(WF_SR, tr * nfr * WF_G8(LR, li) * g);
+    W8(WF_SG, tg * nfg * WF_G8(LG, li) * g);
+    W8(WF_SB, tb * nfb * WF_G8(LB, li) * g);
     W8(WF_SOX, sox); W8(WF_SOY, soy); W8(WF_SOZ, soz);
     W8(WF_SDX, sx * isd); W8(WF_SDY, sy * isd); W8(WF_SDZ, sz * isd);
     W8(WF_STMAX, sd);
@@ -453,8 +601,8 @@ MLT_FN void wf_shade8_at(__global const Primitive* prims, __global const Vertex*
     W8(WF_OY, wf_offset8(py, ny * sgo));
     W8(WF_OZ, wf_offset8(pz, nz * sgo));
     W8(WF_DX, ux); W8(WF_DY, uy); W8(WF_DZ, uz);
-    W8(WF_PDF, lz * MLT_INV_PI);
-    W8(WF_TR, tr * Rr); W8(WF_TG, tg * Rg); W8(WF_TB, tb * Rb);
+    W8(WF_PDF, spdf);
+    W8(WF_TR, tr * wr); W8(WF_TG, tg * wg); W8(WF_TB, tb * wb);
     W8(WF_LR, select(L8(WF_LR), lr, alive));
     W8(WF_LG, select(L8(WF_LG), lg, alive));
     W8(WF_LB, select(L8(WF_LB), lb, alive));
