@@ -11,7 +11,8 @@
 # float8 shading (case paths8), the wavefront with a float8 shade stage (simd8) or a scalar one
 # (scalar); SHADES picks the cases. The shared Cornell box (SCENE), 256x256 (RESOLUTION),
 # 16 spp, maxdepth 5; EDIT applies an edit to it in both (the probe handles untextured diffuse
-# materials and isotropic rough conductors). Then both image means at 64 spp, two threads: the probe's from its own
+# materials and isotropic rough conductors); PROBE_ARGS adds options to the probe's runs (e.g.
+# "--paths-per-pixel 8 --pixel-major": eight lanes are eight samples of one pixel). Then both image means at 64 spp, two threads: the probe's from its own
 # output, the product's from `mltedit render --rr off` (they agree within noise, not in bits).
 # Needs 2 cores and nothing else running.
 set -euo pipefail
@@ -29,7 +30,7 @@ for i in $(seq "$N"); do
     POCL_MAX_PTHREAD_COUNT=1 taskset -c $ca "$BUILD/bench_pathtrace" "$SCENE" $ARGS --spp 16 \
       --repeat 3 --rr off > "$RUNS/A" 2>&1 &
     POCL_MAX_PTHREAD_COUNT=1 taskset -c $cb "$BUILD/bench_wavefront" "$SCENE" $ARGS --spp 16 \
-      --repeat 3 --shade $c > "$RUNS/B" 2>&1 &
+      --repeat 3 --shade $c ${PROBE_ARGS:-} > "$RUNS/B" 2>&1 &
     wait
     for v in A B; do
       echo "$i $c $v $(grep -o 'paths_per_s=[^ ]*' "$RUNS/$v" | cut -d= -f2)" | tee -a "$RUNS/log"

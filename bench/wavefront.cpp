@@ -117,6 +117,9 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"simd8", "scalar", "paths8"}));
     app.add_option("--paths-per-pixel", per_pixel, "paths of a pixel in flight in one wave")
         ->check(CLI::Range(1, 64));
+    bool pixel_major = false;
+    app.add_flag("--pixel-major", pixel_major,
+                 "a pixel's paths of a wave side by side (eight lanes: eight of its samples)");
     app.add_option("--repeat", repeat, "repetitions (the fastest is reported)");
     app.add_option("--device", device_spec, "OpenCL device");
     app.add_option("--kernels", kernel_file, "the probe's kernel file");
@@ -146,11 +149,11 @@ int main(int argc, char** argv) {
         if (n % 8 != 0) throw std::runtime_error("the probe needs a multiple of 8 paths per wave");
 
         Device device(device_spec);
-        cl::Program program =
-            device.build_program(probe_source(kernel_file),
-                                 fmt::format("-cl-kernel-arg-info -DWF_K={}u -DWF_CONDUCTOR={}",
-                                             per_pixel, has_conductor ? 1 : 0),
-                                 nullptr);
+        cl::Program program = device.build_program(
+            probe_source(kernel_file),
+            fmt::format("-cl-kernel-arg-info -DWF_K={}u -DWF_CONDUCTOR={}{}", per_pixel,
+                        has_conductor ? 1 : 0, pixel_major ? " -DWF_PIXEL_MAJOR" : ""),
+            nullptr);
         DeviceScene ds = upload_scene(device, host);
         const cl::Context& ctx = device.context();
         cl::Buffer state(ctx, CL_MEM_READ_WRITE, (size_t)n * kStateFields * sizeof(float));

@@ -49,6 +49,16 @@
 #ifndef WF_CONDUCTOR
 #define WF_CONDUCTOR 0
 #endif
+// Path i's pixel and sample offset within its wave of WF_K paths per pixel: pixel-minor (path i
+// in pixel i mod npix: a wave is WF_K sweeps over the image) or, with WF_PIXEL_MAJOR, a pixel's
+// WF_K paths side by side (so that eight lanes can be eight samples of one pixel).
+#ifdef WF_PIXEL_MAJOR
+#define WF_PIX(i, npix) ((i) / WF_K)
+#define WF_SUB(i, npix) ((i) % WF_K)
+#else
+#define WF_PIX(i, npix) ((i) % (npix))
+#define WF_SUB(i, npix) ((i) / (npix))
+#endif
 #ifndef WF_K
 #define WF_K 1u
 #endif
@@ -59,8 +69,8 @@ MLT_FN void wf_generate_one(const SceneView* scp, uint seed, uint sample, uint n
                             uint i) {
     const SceneInfo info = scp->info;
     SceneView sc = *scp;
-    const uint npix = info.width * info.height, pix = i % npix;
-    ulong key = rng_key(MLT_RNG_PATH_TRACE, seed, pix, sample + i / npix);
+    const uint npix = info.width * info.height, pix = WF_PIX(i, npix);
+    ulong key = rng_key(MLT_RNG_PATH_TRACE, seed, pix, sample + WF_SUB(i, npix));
     float2 raster = (float2)((float)(pix % info.width) + hash_uniform(key, 0u),
                              (float)(pix / info.width) + hash_uniform(key, 1u));
     Ray r = camera_ray(&sc.info, raster);
@@ -191,7 +201,7 @@ __kernel void wf_shade(__global const Primitive* prims, __global const Vertex* v
     const float side = cos_o >= 0.0f ? 1.0f : -1.0f;
     const float snx = nx * side, sny = ny * side, snz = nz * side;
     const uint npix = n / WF_K;
-    const ulong key = rng_key(MLT_RNG_PATH_TRACE, seed, i % npix, sample + i / npix);
+    const ulong key = rng_key(MLT_RNG_PATH_TRACE, seed, WF_PIX(i, npix), sample + WF_SUB(i, npix));
     const uint base = MLT_DIMS_CAMERA + MLT_DIMS_PER_BOUNCE * bounce;
 
     // Next-event estimation.
@@ -497,7 +507,7 @@ MLT_FN void wf_shade8_at(__global const Primitive* prims, __global const Vertex*
     const float8 woz = -(dx * snx + dy * sny + dz * snz);
     const uint npix = n / WF_K;
     const uint8 iv = (uint8)(i0) + (uint8)(0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u);
-    const ulong8 key = wf_key8(seed, iv % npix, (uint8)(sample) + iv / npix);
+    const ulong8 key = wf_key8(seed, WF_PIX(iv, npix), (uint8)(sample) + WF_SUB(iv, npix));
     const uint base = MLT_DIMS_CAMERA + MLT_DIMS_PER_BOUNCE * bounce;
 
     const float8 ul = wf_u8(key, base + 3u);
