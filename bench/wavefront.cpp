@@ -58,15 +58,18 @@ std::string probe_source(const std::string& path) {
     return assemble_kernel_program(headers) + body;
 }
 
-// What wavefront.cl handles; anything else is refused by name.
-void check_supported(const HostScene& host) {
+// What wavefront.cl handles; anything else is refused by name. Returns whether the scene has a
+// conductor (the shade stage is compiled with the material types the scene has).
+bool check_supported(const HostScene& host) {
     if (host.info.num_lights == 0 || host.info.infinite_light >= 0)
         throw std::runtime_error("the probe needs triangle area lights and no infinite light");
     for (const Light& l : host.lights)
         if (l.type != MLT_LIGHT_AREA || l.shape != MLT_AREA_TRIANGLE ||
             l.select_prob != host.lights[0].select_prob)
             throw std::runtime_error("the probe supports triangle area lights of equal power only");
+    bool has_conductor = false;
     for (const Material& m : host.materials_s) {
+        has_conductor |= m.type == MLT_MAT_CONDUCTOR;
         const bool diffuse = m.type == MLT_MAT_DIFFUSE && m.tex_reflectance == 0;
         const bool rough_conductor = m.type == MLT_MAT_CONDUCTOR && m.tex_alpha_x == 0 &&
                                      m.tex_alpha_y == 0 && m.alpha_x == m.alpha_y &&
@@ -98,6 +101,7 @@ void check_supported(const HostScene& host) {
                     "the probe supports triangles whose shading normals are the face normal only");
         }
     }
+    return has_conductor;
 }
 
 } // namespace
@@ -137,11 +141,7 @@ int main(int argc, char** argv) {
         SceneDesc desc = load_scene(scene_path, LoadOptions{false});
         if (!edit.empty()) desc = apply_edit(desc, edit, LoadOptions{false});
         HostScene host = prepare_scene(desc, nullptr, ov);
-        check_supported(host);
-        // The shade stage is compiled with the material types the scene has.
-        bool has_conductor = false;
-        for (const Material& m : host.materials_s)
-            has_conductor |= m.type == MLT_MAT_CONDUCTOR;
+        const bool has_conductor = check_supported(host);
         if (has_conductor && shade == "scalar")
             throw std::runtime_error("--shade scalar supports diffuse materials only");
         const uint32_t pixels = host.info.width * host.info.height;
@@ -207,11 +207,12 @@ int main(int argc, char** argv) {
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
             };
             auto t0 = std::chrono::steady_clock::now();
-            for (int s = 0; s < spp && shade == "paths8"; s += per_pixel) {
-                ap.reset(paths_sample_arg, (uint32_t)s);
-                timed(2, [&] { run_kernel_1d(device, kp, n / 8); });
-            }
-            for (int s = 0; s < spp && shade != "paths8"; s += per_pixel) {
+            for (int s = 0; s < spp; s += per_pixel) {
+                if (shade == "paths8") {
+                    ap.reset(paths_sample_arg, (uint32_t)s);
+                    timed(2, [&] { run_kernel_1d(device, kp, n / 8); });
+                    continue;
+                }
                 ag.reset(sample_arg, (uint32_t)s);
                 as.reset(shade_sample_arg, (uint32_t)s);
                 timed(0, [&] { run_kernel_1d(device, kg, n); });

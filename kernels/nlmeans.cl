@@ -22,7 +22,6 @@ MLT_FN int nlm_clamp_index(int x, int n) {
     return x < 0 ? 0 : (x >= n ? n - 1 : x);
 }
 
-
 // d²_c of the R, G and B channels of one pixel pair (see above), lane for lane.
 MLT_FN float3 nlm_channel_distance3(float3 up, float3 uq, float3 vp, float3 vq, float k2) {
     float3 du = up - uq;

@@ -68,12 +68,11 @@ MLT_FN void wf_generate_one(const SceneView* scp, uint seed, uint sample, uint n
                             __global float* st, __global uint* prim_hit, __global uint* flags,
                             uint i) {
     const SceneInfo info = scp->info;
-    SceneView sc = *scp;
     const uint npix = info.width * info.height, pix = WF_PIX(i, npix);
     ulong key = rng_key(MLT_RNG_PATH_TRACE, seed, pix, sample + WF_SUB(i, npix));
     float2 raster = (float2)((float)(pix % info.width) + hash_uniform(key, 0u),
                              (float)(pix / info.width) + hash_uniform(key, 1u));
-    Ray r = camera_ray(&sc.info, raster);
+    Ray r = camera_ray(&info, raster);
     S(WF_OX) = r.o.x; S(WF_OY) = r.o.y; S(WF_OZ) = r.o.z;
     S(WF_DX) = r.d.x; S(WF_DY) = r.d.y; S(WF_DZ) = r.d.z;
     S(WF_TR) = 1.0f; S(WF_TG) = 1.0f; S(WF_TB) = 1.0f;
@@ -87,14 +86,13 @@ MLT_FN void wf_extend_one(const SceneView* scp, uint n, __global float* st,
                           __global uint* prim_hit, __global const uint* flags,
                           __global uint* rays, uint i) {
     if (!(flags[i] & 1u)) return;
-    const SceneView sc = *scp;
     Ray r;
     r.o = (float3)(S(WF_OX), S(WF_OY), S(WF_OZ));
     r.d = (float3)(S(WF_DX), S(WF_DY), S(WF_DZ));
     r.tmax = MLT_INF;
     Hit h;
     rays[i] += 1u;
-    if (scene_intersect(sc.nodes, sc.packs, sc.prims, sc.spheres, r, &h)) {
+    if (scene_intersect(scp->nodes, scp->packs, scp->prims, scp->spheres, r, &h)) {
         prim_hit[i] = h.prim;
         S(WF_T) = h.t; S(WF_B1) = h.b1; S(WF_B2) = h.b2;
     } else {
@@ -105,31 +103,19 @@ MLT_FN void wf_extend_one(const SceneView* scp, uint n, __global float* st,
 MLT_FN void wf_shadow_one(const SceneView* scp, uint n, __global float* st,
                           __global uint* flags, __global uint* rays, uint i) {
     if (!(flags[i] & 2u)) return;
-    const SceneView sc = *scp;
     flags[i] &= ~2u;
     rays[i] += 1u;
     Ray r;
     r.o = (float3)(S(WF_SOX), S(WF_SOY), S(WF_SOZ));
     r.d = (float3)(S(WF_SDX), S(WF_SDY), S(WF_SDZ));
     r.tmax = S(WF_STMAX);
-    if (!scene_occluded(sc.nodes, sc.packs, sc.prims, sc.spheres, r)) {
+    if (!scene_occluded(scp->nodes, scp->packs, scp->prims, scp->spheres, r)) {
         S(WF_LR) += S(WF_SR); S(WF_LG) += S(WF_SG); S(WF_LB) += S(WF_SB);
     }
 }
 
-// ---- scalar helpers (no vector types: PoCL's vectoriser rejects them) ----
-inline float wf_u(ulong key, uint d) {
-    return (float)(uint)(mix64(key ^ ((ulong)(d + 1u) * 0xd1b54a32d192ed03UL)) >> 40) *
-           (1.0f / 16777216.0f);
-}
-
-inline float wf_offset_lane(float p, float nn) {
-    const float origin = 1.0f / 32.0f, float_scale = 1.0f / 65536.0f, int_scale = 256.0f;
-    int of = (int)(int_scale * nn);
-    float moved = as_float(as_int(p) + (p < 0.0f ? -of : of));
-    return fabs(p) < origin ? p + float_scale * nn : moved;
-}
-
+// ---- scalar helpers (no vector types: PoCL's vectoriser rejects them); the scalar shade
+// also calls rng.h's hash_uniform and surface.h's offset_lane, which have none ----
 // sin and cos of 2 pi u as trig.h computes them, the quadrant by selects.
 inline void wf_sincos_2pi(float u, float* s_out, float* c_out) {
     const float t = 4.0f * u;
@@ -205,10 +191,10 @@ __kernel void wf_shade(__global const Primitive* prims, __global const Vertex* v
     const uint base = MLT_DIMS_CAMERA + MLT_DIMS_PER_BOUNCE * bounce;
 
     // Next-event estimation.
-    const float ul = wf_u(key, base + 3u);
+    const float ul = hash_uniform(key, base + 3u);
     uint li = (uint)(ul * (float)num_lights);
     li = li < num_lights ? li : num_lights - 1u;
-    const float u1 = wf_u(key, base + 4u), u2 = wf_u(key, base + 5u);
+    const float u1 = hash_uniform(key, base + 4u), u2 = hash_uniform(key, base + 5u);
     const float lb1 = u1 < u2 ? 0.5f * u1 : u1 - 0.5f * u2;
     const float lb2 = u1 < u2 ? u2 - 0.5f * u1 : 0.5f * u2;
     const float qx = lights[li].pos_dir[0] + lights[li].edge1[0] * lb1 + lights[li].edge2[0] * lb2;
@@ -228,18 +214,18 @@ __kernel void wf_shade(__global const Primitive* prims, __global const Vertex* v
     const int nee_ok = scatter && cos_i > 0.0f && dist > 0.0f && fabs(cos_l) > 0.0f && emits_l > 0.0f;
     const float g = nee_ok ? cos_i * MLT_INV_PI / (light_pdf + bsdf_pdf_l) : 0.0f;
     const float sgo_l = (nx * wx + ny * wy + nz * wz) < 0.0f ? -1.0f : 1.0f;
-    const float sox = wf_offset_lane(px, nx * sgo_l), soy = wf_offset_lane(py, ny * sgo_l),
-                soz = wf_offset_lane(pz, nz * sgo_l);
+    const float sox = offset_lane(px, nx * sgo_l), soy = offset_lane(py, ny * sgo_l),
+                soz = offset_lane(pz, nz * sgo_l);
     const float sgl = (lnx * wx + lny * wy + lnz * wz) > 0.0f ? -1.0f : 1.0f;
-    const float tx = wf_offset_lane(qx, lnx * sgl), ty = wf_offset_lane(qy, lny * sgl),
-                tz = wf_offset_lane(qz, lnz * sgl);
+    const float tx = offset_lane(qx, lnx * sgl), ty = offset_lane(qy, lny * sgl),
+                tz = offset_lane(qz, lnz * sgl);
     const float sx = tx - sox, sy = ty - soy, sz = tz - soz;
     const float sd = sqrt(sx * sx + sy * sy + sz * sz);
     const float isd = 1.0f / sd;
     const float Lr = lights[li].L[0], Lg = lights[li].L[1], Lb = lights[li].L[2];
 
     // BSDF sampling: a cosine direction about the side's normal; the weight f cos / pdf = R.
-    const float v1 = wf_u(key, base + 1u), v2 = wf_u(key, base + 2u);
+    const float v1 = hash_uniform(key, base + 1u), v2 = hash_uniform(key, base + 2u);
     const float r = sqrt(v1);
     float sn, cs;
     wf_sincos_2pi(v2, &sn, &cs);
@@ -264,9 +250,9 @@ __kernel void wf_shade(__global const Primitive* prims, __global const Vertex* v
     S(WF_SOX) = sox; S(WF_SOY) = soy; S(WF_SOZ) = soz;
     S(WF_SDX) = sx * isd; S(WF_SDY) = sy * isd; S(WF_SDZ) = sz * isd;
     S(WF_STMAX) = sd;
-    S(WF_OX) = wf_offset_lane(px, nx * sgo);
-    S(WF_OY) = wf_offset_lane(py, ny * sgo);
-    S(WF_OZ) = wf_offset_lane(pz, nz * sgo);
+    S(WF_OX) = offset_lane(px, nx * sgo);
+    S(WF_OY) = offset_lane(py, ny * sgo);
+    S(WF_OZ) = offset_lane(pz, nz * sgo);
     S(WF_DX) = ux; S(WF_DY) = uy; S(WF_DZ) = uz;
     S(WF_PDF) = lz * MLT_INV_PI;
     S(WF_TR) = tr * Rr; S(WF_TG) = tg * Rg; S(WF_TB) = tb * Rb;
