@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
     CLI::App app{"mltedit path-tracing throughput benchmark"};
     std::string scene_path, device_spec, resolution = "256x256";
     int spp = 16, max_depth = 5, repeat = 3;
-    std::string rr = "on";
+    std::string rr = "on", lanes = "on";
     bool lenient = false;
     app.add_option("scene", scene_path, "pbrt scene")->required()->check(CLI::ExistingFile);
     app.add_option("--resolution", resolution, "WxH");
@@ -38,6 +38,10 @@ int main(int argc, char** argv) {
     app.add_option("--device", device_spec, "OpenCL device");
     app.add_option("--repeat", repeat, "repetitions (the best is reported)");
     app.add_option("--rr", rr, "Russian roulette (the product's default for path tracing: on)")
+        ->check(CLI::IsMember({"on", "off"}));
+    app.add_option("--lanes", lanes,
+                   "the lane kernels where the scene allows (the product's default: on), or "
+                   "render_pt always (off)")
         ->check(CLI::IsMember({"on", "off"}));
     app.add_flag("--lenient", lenient, "downgrade unsupported scene features to warnings");
     std::string edit;
@@ -69,6 +73,7 @@ int main(int argc, char** argv) {
         opt.spp = spp;
         opt.quiet = true;
         opt.russian_roulette = rr == "on";
+        opt.lanes = lanes == "on" ? LaneMode::On : LaneMode::Off;
         RenderedImage img; // the fastest repetition
         for (int r = 0; r < std::max(repeat, 1); ++r) {
             opt.seed = (uint32_t)r;
@@ -79,11 +84,12 @@ int main(int argc, char** argv) {
         rusage ru{};
         getrusage(RUSAGE_SELF, &ru);
         const char* pocl_threads = std::getenv("POCL_MAX_PTHREAD_COUNT");
-        fmt::print("scene={} resolution={}x{} maxdepth={} rr={} spp={} triangles+spheres={} "
-                   "device=\"{}\" compute_units={} host_threads={} pocl_max_threads={} "
+        fmt::print("scene={} resolution={}x{} maxdepth={} rr={} kernel={} spp={} "
+                   "triangles+spheres={} device=\"{}\" compute_units={} host_threads={} "
+                   "pocl_max_threads={} "
                    "paths_per_s={:.4g} rays_per_s={:.4g} rays_per_path={:.2f} seconds={:.3f} "
                    "peak_rss_mib={:.0f} compile_cold_s={:.2f} compile_cached_s={:.3f}\n",
-                   scene_path, img.width, img.height, host.info.max_depth, rr, spp,
+                   scene_path, img.width, img.height, host.info.max_depth, rr, img.kernel, spp,
                    host.geometry.prims.size(), device.description(), device.entry().compute_units,
                    std::thread::hardware_concurrency(), pocl_threads ? pocl_threads : "default",
                    img.paths / best, img.rays / best, (double)img.rays / img.paths, best,

@@ -655,3 +655,22 @@ TEST_CASE("bvh: the scene hash leaves out what a triangle light copies from its 
     brighter.lights[0].L[1] *= 2.0f;
     CHECK(scene_hash(brighter) != h);
 }
+
+TEST_CASE("bvh: the scene hash leaves out what the path tracer's lanes derive", "[bvh]") {
+    // MLT_PRIM_FLAT_NORMALS and Material::lane_class are functions of the rest of the scene
+    // (host/upload/lane_support.h); the source images rendered before them keep their hash,
+    // among them bench/refs' H of the Cornell box that the CI's quality guard reads.
+    Rng rng(11);
+    SceneDesc scene = triangle_soup(20, rng);
+    HostScene host = prepare_scene(scene, nullptr, SceneOverrides{});
+    const uint64_t h = scene_hash(host);
+    HostScene derived = host;
+    for (Primitive& p : derived.geometry.prims)
+        p.flags ^= MLT_PRIM_FLAT_NORMALS;
+    for (Material& m : derived.materials_s)
+        m.lane_class ^= 3u;
+    CHECK(scene_hash(derived) == h);
+    HostScene flipped = host; // a flag that is the scene's own does count
+    flipped.geometry.prims[0].flags ^= MLT_PRIM_FLIP_NORMAL;
+    CHECK(scene_hash(flipped) != h);
+}

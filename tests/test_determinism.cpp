@@ -15,7 +15,8 @@ Image render(const test::TempDir& dir, const std::string& name, const std::strin
              const std::string& integrator = "path") {
     std::string out = dir.str(name);
     std::string extra =
-        integrator == "path" ? ""
+        integrator == "path"          ? ""
+        : integrator == "path-scalar" ? " --lanes off"
         : integrator == "pssmlt"
             ? " --integrator pssmlt --chains 256 --bootstrap 8000"
             : " --integrator difference --chains 256 --bootstrap 8000 --edit " MLTEDIT_SOURCE_DIR
@@ -44,13 +45,17 @@ bool same_bits(const Image& a, const Image& b) {
 } // namespace
 
 TEST_CASE("same seed: bit-identical images, also with 1 and 2 PoCL threads", "[determinism]") {
-    for (const std::string integrator : {"path", "pssmlt", "difference"}) {
+    // path: the Cornell box takes the lane kernel (tests/test_pt_lanes.cpp); path-scalar is
+    // render_pt.
+    for (const std::string integrator : {"path", "path-scalar", "pssmlt", "difference"}) {
         INFO(integrator);
         test::TempDir dir;
         Image a = render(dir, "a.exr", "POCL_MAX_PTHREAD_COUNT=2", 7, integrator);
         Image b = render(dir, "b.exr", "POCL_MAX_PTHREAD_COUNT=2", 7, integrator);
         Image c = render(dir, "c.exr", "POCL_MAX_PTHREAD_COUNT=1", 7, integrator);
         REQUIRE(a.layers.size() == 2);
+        if (integrator == "path") CHECK(a.metadata.at("mltedit:kernel") == "render_pt_lanes");
+        if (integrator == "path-scalar") CHECK(a.metadata.at("mltedit:kernel") == "render_pt");
         CHECK(same_bits(a, b));
         CHECK(same_bits(a, c));
         Image d = render(dir, "d.exr", "POCL_MAX_PTHREAD_COUNT=2", 8, integrator);

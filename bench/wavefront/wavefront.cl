@@ -17,6 +17,8 @@
 #include "kernels/shared/geometry/camera.h"
 #include "kernels/shared/core/rng.h"
 #include "kernels/shared/geometry/scene_view.h"
+#include "kernels/shared/geometry/surface.h"
+#include "kernels/shared/bsdf/bsdf_lanes.h"
 
 // SoA state, one float array per field: index f * n + i.
 #define WF_OX 0
@@ -268,136 +270,14 @@ MLT_FN void wf_accumulate_one(uint n, __global const float* st, __global float* 
     image[3 * i + 2] += S(WF_LB);
 }
 
-// ---- the shade stage eight paths per work-item, in float8 lanes (explicit SIMD across rays) ----
-inline ulong8 wf_mix64_8(ulong8 z) {
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9UL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebUL;
-    return z ^ (z >> 31);
-}
-inline ulong8 wf_key8(uint seed, uint8 pix, uint8 smp) {
-    ulong k0 = mix64((ulong)seed * 0x9e3779b97f4a7c15UL + 0x632be59bd9b4e019UL);
-    ulong8 k = wf_mix64_8((ulong8)(k0) ^ (convert_ulong8(pix) * 0xc2b2ae3d27d4eb4fUL));
-    k = wf_mix64_8(k ^ (convert_ulong8(smp) * 0x165667b19e3779f9UL));
-    return wf_mix64_8(k ^ ((ulong)MLT_RNG_PATH_TRACE * 0xa0761d6478bd642fUL));
-}
-inline float8 wf_u8(ulong8 key, uint d) {
-    ulong8 z = wf_mix64_8(key ^ ((ulong)(d + 1u) * 0xd1b54a32d192ed03UL));
-    return convert_float8(convert_uint8(z >> 40)) * (1.0f / 16777216.0f);
-}
-inline float8 wf_offset8(float8 p, float8 nn) {
-    const float origin = 1.0f / 32.0f, float_scale = 1.0f / 65536.0f, int_scale = 256.0f;
-    int8 of = convert_int8(int_scale * nn); // truncation, as (int) does
-    int8 ip = as_int8(p);
-    float8 moved = as_float8(select(ip + of, ip - of, p < 0.0f));
-    return select(moved, p + float_scale * nn, fabs(p) < origin);
-}
-inline void wf_sincos8(float8 u, float8* s_out, float8* c_out) {
-    const float8 t = 4.0f * u;
-    const float8 q = rint(t);
-    const float8 g = 2.0f * (t - q);
-    const float8 x = 0.785398163397448f * g;
-    const float8 z = x * x;
-    const float8 s = x * (1.0f + z * (-1.0f / 6.0f + z * (1.0f / 120.0f + z * (-1.0f / 5040.0f + z * (1.0f / 362880.0f)))));
-    const float8 c = 1.0f + z * (-0.5f + z * (1.0f / 24.0f + z * (-1.0f / 720.0f + z * (1.0f / 40320.0f + z * (-1.0f / 3628800.0f)))));
-    const int8 k = convert_int8(q) & 3;
-    const int8 swap = (k & 1) != 0;
-    float8 ss = select(s, c, swap), cc = select(c, s, swap);
-    *s_out = as_float8(as_int8(ss) ^ ((k & 2) << 30));
-    *c_out = as_float8(as_int8(cc) ^ (((k + 1) & 2) << 30));
-}
+// ---- the shade stage eight paths per work-item, in float8 lanes (explicit SIMD across rays):
+// the hashing, trig, offsets and rough conductor are the product's lane-wide forms (rng.h,
+// trig.h, surface.h, bsdf_lanes.h, which kernels/shared/integrator/path_lanes.h uses) ----
 #define WF_G8(E, v) ((float8)(E(v.s0), E(v.s1), E(v.s2), E(v.s3), E(v.s4), E(v.s5), E(v.s6), E(v.s7)))
 #define WF_G8U(E, v) ((uint8)(E(v.s0), E(v.s1), E(v.s2), E(v.s3), E(v.s4), E(v.s5), E(v.s6), E(v.s7)))
 #define WF_G8I(E, v) ((int8)(E(v.s0), E(v.s1), E(v.s2), E(v.s3), E(v.s4), E(v.s5), E(v.s6), E(v.s7)))
 #define L8(f) vload8(0, st + (size_t)(f) * n + i0)
 #define W8(f, x) vstore8((x), 0, st + (size_t)(f) * n + i0)
-
-// Conductor Fresnel of one channel (fresnel.h's fr_complex_rgb, lane-wide).
-inline float8 wf_fr_complex8(float8 cos_i, float8 eta, float8 k) {
-    const float tiny = 1.17549435e-38f;
-    const float8 c = clamp(cos_i, 0.0f, 1.0f);
-    const float8 c2 = c * c, s2 = 1.0f - c2;
-    const float8 eta2 = eta * eta;
-    const float8 four_e2k2 = 4.0f * eta2 * (k * k);
-    const float8 t0 = eta2 - k * k - s2;
-    const float8 a2b2 = sqrt(t0 * t0 + four_e2k2);
-    const float8 p = a2b2 + fabs(t0);
-    const float8 a = sqrt(0.5f * (2.0f * fmax(t0, 0.0f) + four_e2k2 / fmax(p, tiny)));
-    const float8 t1 = a2b2 + c2;
-    const float8 t2 = (2.0f * c) * a;
-    const float8 rs = (t1 - t2) / fmax(t1 + t2, tiny);
-    const float8 t3 = c2 * a2b2 + s2 * s2;
-    const float8 t4 = s2 * t2;
-    const float8 rp = rs * (1.0f - 2.0f * t4 / fmax(t3 + t4, tiny));
-    return 0.5f * (rs + rp);
-}
-
-// GGX D, G and the visible-normal pdf (microfacet.h), lane-wide, for wo, wi in the local frame.
-inline float8 wf_ggx_r8(float8 ax, float8 ay, float8 x, float8 y, float8 z) {
-    const float8 sx = ax * x, sy = ay * y;
-    return sqrt(sx * sx + sy * sy + z * z);
-}
-
-// A rough conductor's f (rgb) and pdf for local wo, wi (conductor_lobe_eval); zero where invalid.
-inline void wf_conductor_eval8(float8 ax, float8 ay, float8 er, float8 eg, float8 eb, float8 kr,
-                               float8 kg, float8 kb, float8 ox, float8 oy, float8 oz, float8 ix,
-                               float8 iy, float8 iz, float8* fr, float8* fg, float8* fb,
-                               float8* pdf) {
-    const float8 hx = ox + ix, hy = oy + iy, hz = oz + iz;
-    const float8 h2 = hx * hx + hy * hy + hz * hz;
-    float8 ilen = 1.0f / sqrt(h2);
-    ilen = select(ilen, -ilen, hz < 0.0f); // wm on the +z side
-    const float8 mx = hx * ilen, my = hy * ilen, mz = hz * ilen;
-    const float8 cos_om = fabs(ox * mx + oy * my + oz * mz);
-    const float8 zo = fabs(oz), zi = fabs(iz);
-    const float8 dx = mx / ax, dy = my / ay;
-    const float8 ds = dx * dx + dy * dy + mz * mz;
-    const float8 D = 1.0f / (MLT_PI * ax * ay * ds * ds);
-    const float8 ro = wf_ggx_r8(ax, ay, ox, oy, oz), ri = wf_ggx_r8(ax, ay, ix, iy, iz);
-    const float8 gden = zi * ro + zo * ri;
-    const float8 G = select((float8)(0.0f), 2.0f * zo * zi / gden, gden > 0.0f);
-    const int8 ok = (oz * iz > 0.0f) & (h2 > 0.0f) & (cos_om > 0.0f);
-    const float8 scale = D * G / (4.0f * zo * zi);
-    *fr = select((float8)(0.0f), wf_fr_complex8(cos_om, er, kr) * scale, ok);
-    *fg = select((float8)(0.0f), wf_fr_complex8(cos_om, eg, kg) * scale, ok);
-    *fb = select((float8)(0.0f), wf_fr_complex8(cos_om, eb, kb) * scale, ok);
-    const float8 vden = zo + ro;
-    const float8 vis = select((float8)(0.0f), 2.0f / vden * D * cos_om, vden > 0.0f);
-    *pdf = select((float8)(0.0f), vis / (4.0f * cos_om), ok);
-}
-
-// ggx_sample_wm then the reflection of wo about it (conductor_lobe_sample), lane-wide.
-inline void wf_conductor_sample8(float8 ax, float8 ay, float8 ox, float8 oy, float8 oz, float8 u1,
-                                 float8 u2, float8* ix, float8* iy, float8* iz) {
-    float8 whx = ax * ox, why = ay * oy, whz = oz;
-    const float8 iwl = 1.0f / sqrt(whx * whx + why * why + whz * whz);
-    whx *= iwl; why *= iwl; whz *= iwl;
-    const int8 neg = whz < 0.0f;
-    whx = select(whx, -whx, neg); why = select(why, -why, neg); whz = select(whz, -whz, neg);
-    const int8 up = whz < 0.99999f;
-    const float8 cl = 1.0f / sqrt(why * why + whx * whx);
-    const float8 t1x = select((float8)(1.0f), -why * cl, up);
-    const float8 t1y = select((float8)(0.0f), whx * cl, up);
-    const float8 t1z = (float8)(0.0f);
-    const float8 t2x = why * t1z - whz * t1y, t2y = whz * t1x - whx * t1z, t2z = whx * t1y - why * t1x;
-    const float8 r = sqrt(u1);
-    float8 sn, cs;
-    wf_sincos8(u2, &sn, &cs);
-    const float8 px = r * cs, py0 = r * sn;
-    const float8 h = sqrt(fmax(0.0f, 1.0f - px * px));
-    const float8 s = 0.5f * (1.0f + whz);
-    const float8 py = (1.0f - s) * h + s * py0;
-    const float8 pz = sqrt(fmax(0.0f, 1.0f - px * px - py * py));
-    const float8 nhx = t1x * px + t2x * py + whx * pz;
-    const float8 nhy = t1y * px + t2y * py + why * pz;
-    const float8 nhz = t1z * px + t2z * py + whz * pz;
-    float8 mx = ax * nhx, my = ay * nhy, mz = fmax(1e-6f, nhz);
-    const float8 iml = 1.0f / sqrt(mx * mx + my * my + mz * mz);
-    mx *= iml; my *= iml; mz *= iml;
-    const float8 d2 = 2.0f * (ox * mx + oy * my + oz * mz);
-    *ix = -ox + d2 * mx;
-    *iy = -oy + d2 * my;
-    *iz = -oz + d2 * mz;
-}
 
 MLT_FN void wf_shade8_at(__global const Primitive* prims, __global const Vertex* verts,
                          __global const Light* lights, __global const Material* materials,
@@ -465,7 +345,6 @@ MLT_FN void wf_shade8_at(__global const Primitive* prims, __global const Vertex*
     // Rough conductor lanes (isotropic, untextured: bench/wavefront.cpp checks), the rest diffuse.
 #define MTYPE(k) materials[k].type
 #define MAX_(k) materials[k].alpha_x
-#define MAY_(k) materials[k].alpha_y
 #define MER(k) materials[k].cond_eta[0]
 #define MEG(k) materials[k].cond_eta[1]
 #define MEB(k) materials[k].cond_eta[2]
@@ -493,13 +372,13 @@ MLT_FN void wf_shade8_at(__global const Primitive* prims, __global const Vertex*
     const float8 woz = -(dx * snx + dy * sny + dz * snz);
     const uint npix = n / WF_K;
     const uint8 iv = (uint8)(i0) + (uint8)(0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u);
-    const ulong8 key = wf_key8(seed, WF_PIX(iv, npix), (uint8)(sample) + WF_SUB(iv, npix));
+    const ulong8 key = rng_key8(MLT_RNG_PATH_TRACE, seed, WF_PIX(iv, npix), (uint8)(sample) + WF_SUB(iv, npix));
     const uint base = MLT_DIMS_CAMERA + MLT_DIMS_PER_BOUNCE * bounce;
 
-    const float8 ul = wf_u8(key, base + 3u);
+    const float8 ul = hash_uniform8(key, base + 3u);
     uint8 li = convert_uint8(ul * (float)num_lights);
     li = min(li, (uint8)(num_lights - 1u));
-    const float8 u1 = wf_u8(key, base + 4u), u2 = wf_u8(key, base + 5u);
+    const float8 u1 = hash_uniform8(key, base + 4u), u2 = hash_uniform8(key, base + 5u);
     const int8 lo = u1 < u2;
     const float8 lb1 = select(u1 - 0.5f * u2, 0.5f * u1, lo);
     const float8 lb2 = select(0.5f * u2, u2 - 0.5f * u1, lo);
@@ -531,18 +410,16 @@ MLT_FN void wf_shade8_at(__global const Primitive* prims, __global const Vertex*
     const float8 light_pdf = WF_G8(LSEL, li) * dist2 / fabs(cos_l);
     float8 nfr = Rr * MLT_INV_PI, nfg = Rg * MLT_INV_PI, nfb = Rb * MLT_INV_PI;
     float8 bsdf_pdf_l = fmax(cos_i, 0.0f) * MLT_INV_PI;
-    float8 cax = (float8)(1.0f), cay = (float8)(1.0f), cer = 0.0f, ceg = 0.0f, ceb = 0.0f,
-           ckr = 0.0f, ckg = 0.0f, ckb = 0.0f;
+    // Isotropic rough conductors only (bench/wavefront.cpp checks): alpha_x is the alpha.
+    ConductorLanes cond;
     if (any_cond) {
         const uint8 cm = select((uint8)(0u), pmat, convert_uint8(is_cond));
-        cax = select((float8)(1.0f), WF_G8(MAX_, cm), is_cond);
-        cay = select((float8)(1.0f), WF_G8(MAY_, cm), is_cond);
-        cer = WF_G8(MER, cm), ceg = WF_G8(MEG, cm), ceb = WF_G8(MEB, cm);
-        ckr = WF_G8(MKR, cm), ckg = WF_G8(MKG, cm), ckb = WF_G8(MKB, cm);
+        cond.alpha = select((float8)(1.0f), WF_G8(MAX_, cm), is_cond);
+        cond.er = WF_G8(MER, cm), cond.eg = WF_G8(MEG, cm), cond.eb = WF_G8(MEB, cm);
+        cond.kr = WF_G8(MKR, cm), cond.kg = WF_G8(MKG, cm), cond.kb = WF_G8(MKB, cm);
         const float8 wix = wx * fsx + wy * fsy + wz * fsz, wiy = wx * ftx + wy * fty + wz * ftz;
         float8 cfr, cfg, cfb, cpdf;
-        wf_conductor_eval8(cax, cay, cer, ceg, ceb, ckr, ckg, ckb, wox, woy, woz, wix, wiy,
-                           cos_i, &cfr, &cfg, &cfb, &cpdf);
+        conductor_eval8(&cond, wox, woy, woz, wix, wiy, cos_i, &cfr, &cfg, &cfb, &cpdf);
         nfr = select(nfr, cfr, is_cond);
         nfg = select(nfg, cfg, is_cond);
         nfb = select(nfb, cfb, is_cond);
@@ -551,24 +428,23 @@ MLT_FN void wf_shade8_at(__global const Primitive* prims, __global const Vertex*
     const int8 nee_ok = scatter & (cos_i > 0.0f) & (dist > 0.0f) & (fabs(cos_l) > 0.0f) & emits_l;
     const float8 g = select((float8)(0.0f), cos_i / (light_pdf + bsdf_pdf_l), nee_ok);
     const float8 sgo_l = select((float8)(1.0f), (float8)(-1.0f), (nx * wx + ny * wy + nz * wz) < 0.0f);
-    const float8 sox = wf_offset8(px, nx * sgo_l), soy = wf_offset8(py, ny * sgo_l), soz = wf_offset8(pz, nz * sgo_l);
+    const float8 sox = offset_lane8(px, nx * sgo_l), soy = offset_lane8(py, ny * sgo_l), soz = offset_lane8(pz, nz * sgo_l);
     const float8 sgl = select((float8)(1.0f), (float8)(-1.0f), (lnx * wx + lny * wy + lnz * wz) > 0.0f);
-    const float8 tx = wf_offset8(qx, lnx * sgl), ty = wf_offset8(qy, lny * sgl), tz = wf_offset8(qz, lnz * sgl);
+    const float8 tx = offset_lane8(qx, lnx * sgl), ty = offset_lane8(qy, lny * sgl), tz = offset_lane8(qz, lnz * sgl);
     const float8 sx = tx - sox, sy = ty - soy, sz = tz - soz;
     const float8 sd = sqrt(sx * sx + sy * sy + sz * sz);
     const float8 isd = 1.0f / sd;
 
-    const float8 v1 = wf_u8(key, base + 1u), v2 = wf_u8(key, base + 2u);
+    const float8 v1 = hash_uniform8(key, base + 1u), v2 = hash_uniform8(key, base + 2u);
     const float8 r = sqrt(v1);
     float8 sn, cs;
-    wf_sincos8(v2, &sn, &cs);
+    sincos_2pi8(v2, &sn, &cs);
     float8 lx = r * cs, ly = r * sn, lz = sqrt(fmax(0.0f, 1.0f - v1));
     float8 wr = Rr, wg = Rg, wb = Rb, spdf = lz * MLT_INV_PI; // diffuse: f cos / pdf = R
     if (any_cond) {
         float8 cx, cy, cz, cfr, cfg, cfb, cpdf;
-        wf_conductor_sample8(cax, cay, wox, woy, woz, v1, v2, &cx, &cy, &cz);
-        wf_conductor_eval8(cax, cay, cer, ceg, ceb, ckr, ckg, ckb, wox, woy, woz, cx, cy, cz,
-                           &cfr, &cfg, &cfb, &cpdf);
+        conductor_sample8(&cond, wox, woy, woz, v1, v2, &cx, &cy, &cz);
+        conductor_eval8(&cond, wox, woy, woz, cx, cy, cz, &cfr, &cfg, &cfb, &cpdf);
         const int8 cok = (cz > 0.0f) & (cpdf > 0.0f);
         const float8 cw = select((float8)(0.0f), cz / cpdf, cok);
         lx = select(lx, cx, is_cond);
@@ -593,9 +469,9 @@ MLT_FN void wf_shade8_at(__global const Primitive* prims, __global const Vertex*
     W8(WF_SOX, sox); W8(WF_SOY, soy); W8(WF_SOZ, soz);
     W8(WF_SDX, sx * isd); W8(WF_SDY, sy * isd); W8(WF_SDZ, sz * isd);
     W8(WF_STMAX, sd);
-    W8(WF_OX, wf_offset8(px, nx * sgo));
-    W8(WF_OY, wf_offset8(py, ny * sgo));
-    W8(WF_OZ, wf_offset8(pz, nz * sgo));
+    W8(WF_OX, offset_lane8(px, nx * sgo));
+    W8(WF_OY, offset_lane8(py, ny * sgo));
+    W8(WF_OZ, offset_lane8(pz, nz * sgo));
     W8(WF_DX, ux); W8(WF_DY, uy); W8(WF_DZ, uz);
     W8(WF_PDF, spdf);
     W8(WF_TR, tr * wr); W8(WF_TG, tg * wg); W8(WF_TB, tb * wb);

@@ -40,6 +40,7 @@ float diverging_scale(const std::vector<float>& rgb) {
 struct RenderCli {
     CommonOptions o;
     std::string integrator = "path", edit;
+    std::string lanes = "auto";
     MltOptions mlt;
 };
 
@@ -68,6 +69,9 @@ RenderedImage render_image(const RenderCli& c, Device& device, const cl::Program
         pt.seed = c.o.seed;
         pt.quiet = c.o.quiet;
         pt.russian_roulette = russian_roulette(c.o);
+        pt.lanes = c.lanes == "off"  ? LaneMode::Off
+                   : c.lanes == "on" ? LaneMode::On
+                                     : LaneMode::Auto;
         pt.control = control;
         pt.on_snapshot = on_snapshot;
         return render_path_traced(device, program, scene, pt);
@@ -103,6 +107,7 @@ void add_render_metadata(const RenderCli& c, const RenderedImage& img, const Hos
     if (c.integrator != "difference")
         md["mltedit:scene_hash"] = fmt::format("{:016x}", scene_hash(host));
     md["mltedit:nonfinite_samples"] = std::to_string(img.nonfinite_samples);
+    if (!img.kernel.empty()) md["mltedit:kernel"] = img.kernel;
 }
 
 int run_render(const RenderCli& cli) {
@@ -211,6 +216,12 @@ Command add_render_command(CLI::App& app) {
                     "pssmlt: Metropolis in primary sample space (mutations per pixel = spp); "
                     "difference: D = F - H of --edit with the two-scene chain")
         ->check(CLI::IsMember({"path", "pssmlt", "difference"}));
+    sub->add_option("--lanes", c->lanes,
+                    "Path tracing: auto (the default: on for CPU devices, off for GPUs), on or "
+                    "off. On traces a pixel's samples eight at a time and shades them in SIMD "
+                    "lanes; off uses the one-path-per-work-item kernel. Same estimate, other "
+                    "bits; the EXR's mltedit:kernel says which ran")
+        ->check(CLI::IsMember({"auto", "on", "off"}));
     sub->add_option("--edit", c->edit,
                     "Edit file (MakeNamedMaterial/Texture directives) or a second scene file "
                     "giving the edited scene T")

@@ -129,7 +129,11 @@ RenderedImage render_path_traced(Device& device, const cl::Program& program,
     img.spp = options.spp;
 
     PtBuffers b = allocate_pt(device, pixels, scene.info);
-    cl::Kernel k(program, "render_pt");
+    const bool lanes =
+        !scene.lane_kernel.empty() && (options.lanes == LaneMode::On ||
+                                       (options.lanes == LaneMode::Auto && device.entry().is_cpu));
+    img.kernel = lanes ? scene.lane_kernel : "render_pt";
+    cl::Kernel k(program, img.kernel.c_str());
     KernelArgs args(k);
     args.scene(scene);
     const size_t pass_arg = args.index_of_next();
@@ -146,6 +150,11 @@ RenderedImage render_path_traced(Device& device, const cl::Program& program,
                              (unsigned)std::clamp<size_t>((1u << 20) / std::max<size_t>(pixels, 1),
                                                           1, 64),
                              scene.info.max_depth, 1);
+    // The lane kernels trace a pixel's samples in groups of eight: a pass of fewer leaves lanes
+    // idle, so the automatic choice is a whole number of groups, unless the device limits the
+    // loop iterations of a launch (work_per_invocation has sized it to that limit).
+    if (lanes && options.samples_per_pass <= 0 && device.entry().loop_iteration_limit == 0)
+        per_pass = (per_pass + 7) / 8 * 8;
     auto snapshot = [&](int done) {
         RenderedImage part = img;
         part.spp = done;

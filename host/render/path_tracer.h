@@ -8,9 +8,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace mltedit {
+
+// Whether path tracing takes the lane kernels (PathTraceOptions::lanes).
+enum class LaneMode { Auto, On, Off };
 
 struct PathTraceOptions {
     int spp = 16;
@@ -22,6 +26,12 @@ struct PathTraceOptions {
     // Russian roulette (kernels/shared/integrator/path_sampler.h): on by default for path
     // tracing from scratch, as in pbrt-v4 and Mitsuba; --rr off turns it off.
     bool russian_roulette = true;
+    // Eight samples of a pixel traced together and shaded in float8 lanes where the scene's
+    // features allow (DeviceScene::lane_kernel; host/upload/lane_support.h), else render_pt.
+    // The same estimator either way, other bits. Auto takes the lanes on CPU devices only: a
+    // GPU already runs its work-items in SIMD lanes, and eight paths' state per work-item costs
+    // it registers (not measured here: no GPU). render --lanes auto|on|off.
+    LaneMode lanes = LaneMode::Auto;
     // A time budget, snapshots or cancellation (sampling_control.h); null: spp samples, in passes
     // of samples_per_pass. With a timed control, spp is the most it renders.
     SamplingControl* control = nullptr;
@@ -38,6 +48,7 @@ struct RenderedImage {
     double seconds = 0;             // wall time of the kernel passes
     uint64_t paths = 0;             // traced camera paths
     uint64_t rays = 0;              // rays cast (closest-hit and shadow)
+    std::string kernel;             // the kernel that rendered it: render_pt or a lane kernel
 };
 
 // Renders `scene` (single-scene: scene.info.num_scenes must be 1; to render T upload T's

@@ -28,6 +28,28 @@ Primitive make_primitive(uint32_t kind, uint32_t v0, uint32_t v1, uint32_t v2, i
     return p;
 }
 
+// A triangle's shading normals are its face's own: each within 1e-6 of parallel to the face
+// normal (either sign), as a flat mesh written with normals has them. Path tracing's lanes then
+// shade it with the face normal (MLT_PRIM_FLAT_NORMALS).
+bool normals_are_the_face(const std::vector<Vertex>& v, const uint32_t idx[3]) {
+    const float* a = v[idx[0]].p;
+    const float* b = v[idx[1]].p;
+    const float* c = v[idx[2]].p;
+    const double e1[3] = {(double)b[0] - a[0], (double)b[1] - a[1], (double)b[2] - a[2]};
+    const double e2[3] = {(double)c[0] - a[0], (double)c[1] - a[1], (double)c[2] - a[2]};
+    const double ng[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                          e1[0] * e2[1] - e1[1] * e2[0]};
+    const double lg = std::sqrt(ng[0] * ng[0] + ng[1] * ng[1] + ng[2] * ng[2]);
+    for (int k = 0; k < 3; ++k) {
+        const float* n = v[idx[k]].n;
+        const double ln =
+            std::sqrt((double)n[0] * n[0] + (double)n[1] * n[1] + (double)n[2] * n[2]);
+        const double cosine = (ng[0] * n[0] + ng[1] * n[1] + ng[2] * n[2]) / (lg * ln);
+        if (!(std::fabs(cosine) > 1.0 - 1e-6)) return false;
+    }
+    return true;
+}
+
 void check_material(int material, const SourceLoc& loc) {
     if (material < 0) throw SceneError(loc, "shape has no material");
 }
@@ -59,8 +81,10 @@ void add_mesh(const TriangleMeshDesc& mesh, SceneGeometry& geo, std::vector<Aabb
     for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
         const uint32_t idx[3] = {base + mesh.indices[t], base + mesh.indices[t + 1],
                                  base + mesh.indices[t + 2]};
+        const uint32_t flat =
+            has_normals && normals_are_the_face(geo.vertices, idx) ? MLT_PRIM_FLAT_NORMALS : 0u;
         geo.prims.push_back(
-            make_primitive(MLT_PRIM_TRIANGLE, idx[0], idx[1], idx[2], mesh.material, flags));
+            make_primitive(MLT_PRIM_TRIANGLE, idx[0], idx[1], idx[2], mesh.material, flags | flat));
         geo.prim_area_light.push_back(mesh.area_light);
         Aabb box;
         for (uint32_t v : idx)

@@ -50,11 +50,20 @@ uint64_t scene_hash(const HostScene& host) {
     info.num_nodes = 0;  // and not how its BVH is laid out (issue 12 made it 4-wide)
     h.add(&info, sizeof info);
     add_vector(h, host.geometry.vertices);
-    add_vector(h, host.geometry.prims);
+    // MLT_PRIM_FLAT_NORMALS and Material::lane_class are derived from the rest, for the path
+    // tracer's lanes (host/upload/lane_support.h): left out, so that a scene's fingerprint, and
+    // with it every source image rendered before them, stays the same.
+    std::vector<Primitive> prims = host.geometry.prims;
+    for (Primitive& p : prims)
+        p.flags &= ~MLT_PRIM_FLAT_NORMALS;
+    add_vector(h, prims);
     add_vector(h, host.geometry.spheres);
     add_lights(h, host.lights);
     add_vector(h, host.envmap);
-    add_vector(h, host.materials_s);
+    std::vector<Material> materials = host.materials_s;
+    for (Material& m : materials)
+        m.lane_class = 0u;
+    add_vector(h, materials);
     // S's textures: the prefix of the merged tables that S's materials reach (texture_table.h).
     add_vector(h, host.textures.nodes, host.textures.source_nodes);
     add_vector(h, host.textures.images, host.textures.source_images);

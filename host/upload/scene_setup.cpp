@@ -1,5 +1,7 @@
 #include "host/upload/scene_setup.h"
 
+#include "host/upload/lane_support.h"
+
 #include "host/cl/device_memory.h"
 #include "kernels/shared/core/vecmath.h"
 #include "meshio/material_make.h"
@@ -48,6 +50,10 @@ void set_material_tables(const SceneDesc& source, const SceneDesc* target, HostS
     }
     // Before the comparison: textured materials must name merged nodes (texture_table.h).
     host.textures = merge_textures(source, target, host.materials_s, host.materials_t);
+    // A function of the other fields, so it leaves the comparison below as it was.
+    for (auto* table : {&host.materials_s, &host.materials_t})
+        for (Material& m : *table)
+            m.lane_class = material_lane_class(m);
     host.edited.assign(host.materials_s.size(), 0u);
     for (size_t i = 0; i < host.edited.size(); ++i)
         host.edited[i] =
@@ -124,6 +130,7 @@ DeviceScene upload_scene(Device& device, const HostScene& host) {
 #define MLT_UPLOAD_(name, type, source) d.name = make_buffer<type>(device, host.source, d.bytes);
     MLT_SCENE_BUFFERS(MLT_UPLOAD_)
 #undef MLT_UPLOAD_
+    d.lane_kernel = lane_support(host).kernel();
     return d;
 }
 
@@ -146,6 +153,7 @@ void upload_material_tables(Device& device, const HostScene& host, DeviceScene& 
     if (is_material_table(#source)) scene.name = make_buffer<type>(device, host.source, unused);
     MLT_SCENE_BUFFERS(MLT_UPLOAD_)
 #undef MLT_UPLOAD_
+    scene.lane_kernel = lane_support(host).kernel();
 }
 
 void set_scene_args(KernelArgs& args, const DeviceScene& scene) {

@@ -13,6 +13,7 @@
 #include "meshio/scene_desc.h"
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace mltedit {
@@ -62,6 +63,9 @@ struct DeviceScene {
     MLT_SCENE_BUFFERS(MLT_DEVICE_BUFFER_)
 #undef MLT_DEVICE_BUFFER_
     size_t bytes = 0; // device memory held by the buffers
+    // The path tracer's lane kernel for this scene (host/upload/lane_support.h), or "" for
+    // render_pt; set by upload_scene and upload_material_tables, whose materials decide it.
+    std::string lane_kernel;
 };
 
 DeviceScene upload_scene(Device& device, const HostScene& host);

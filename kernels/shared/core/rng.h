@@ -64,6 +64,25 @@ MLT_FN ulong4 hash_bits4(ulong key, uint first) {
 MLT_FN float4 u01_from_bits4(ulong4 x) {
     return convert_float4(convert_uint4(x >> 40)) * (1.0f / 16777216.0f);
 }
+
+// mix64, rng_key and hash_uniform in eight lanes (kernels/shared/integrator/path_lanes.h): the same
+// arithmetic, so lane i's stream is the scalar rng_key(domain, seed, a[i], b[i]).
+MLT_FN ulong8 mix64_8(ulong8 z) {
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9UL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebUL;
+    return z ^ (z >> 31);
+}
+MLT_FN ulong8 rng_key8(uint domain, uint seed, uint8 a, uint8 b) {
+    const ulong8 k =
+        mix64_8((ulong8)(mix64((ulong)seed * 0x9e3779b97f4a7c15UL + 0x632be59bd9b4e019UL)) ^
+                (convert_ulong8(a) * 0xc2b2ae3d27d4eb4fUL));
+    const ulong8 k2 = mix64_8(k ^ (convert_ulong8(b) * 0x165667b19e3779f9UL));
+    return mix64_8(k2 ^ ((ulong)domain * 0xa0761d6478bd642fUL));
+}
+MLT_FN float8 hash_uniform8(ulong8 key, uint d) {
+    const ulong8 z = mix64_8(key ^ ((ulong)(d + 1u) * 0xd1b54a32d192ed03UL));
+    return convert_float8(convert_uint8(z >> 40)) * (1.0f / 16777216.0f);
+}
 #endif
 
 // A sequential stream: the n-th draw is hash_uniform(key, n).

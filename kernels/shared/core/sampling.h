@@ -40,6 +40,19 @@ MLT_FN float2 sample_uniform_disk_concentric(float2 u) {
     return make_float2(oy * sc.x, oy * sc.y);
 }
 
+#ifdef __OPENCL_C_VERSION__
+// sample_uniform_disk_concentric in eight lanes (kernels/shared/integrator/path_lanes.h).
+MLT_FN void sample_uniform_disk_concentric8(float8 u1, float8 u2, float8* x, float8* y) {
+    const float8 ox = 2.0f * u1 - 1.0f, oy = 2.0f * u2 - 1.0f;
+    const int8 wide = fabs(ox) > fabs(oy);
+    float8 s, c;
+    sincos_quarter_pi8(select(ox / oy, oy / ox, wide), &s, &c);
+    const int8 centre = (ox == 0.0f) & (oy == 0.0f);
+    *x = select(select(oy * s, ox * c, wide), (float8)(0.0f), centre);
+    *y = select(select(oy * c, ox * s, wide), (float8)(0.0f), centre);
+}
+#endif
+
 // Do two directions of the local frame (z = normal) lie strictly on the same side of the surface?
 MLT_FN int same_hemisphere(float3 a, float3 b) {
     return a.z * b.z > 0.0f;

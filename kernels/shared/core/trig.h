@@ -43,4 +43,33 @@ MLT_FN float2 sincos_2pi(float u) {
     return make_float2(-sc.y, sc.x);
 }
 
+#ifdef __OPENCL_C_VERSION__
+// sincos_quarter_pi and sincos_2pi in eight lanes (kernels/shared/integrator/path_lanes.h): the
+// same polynomials and quarter turns, the quadrant chosen by selects and sign flips instead of
+// branches.
+MLT_FN void sincos_quarter_pi8(float8 g, float8* s_out, float8* c_out) {
+    const float8 x = 0.785398163397448f * g;
+    const float8 z = x * x;
+    *s_out = x * (1.0f + z * (-1.0f / 6.0f + z * (1.0f / 120.0f +
+                                                  z * (-1.0f / 5040.0f + z * (1.0f / 362880.0f)))));
+    *c_out =
+        1.0f +
+        z * (-0.5f + z * (1.0f / 24.0f +
+                          z * (-1.0f / 720.0f + z * (1.0f / 40320.0f + z * (-1.0f / 3628800.0f)))));
+}
+
+MLT_FN void sincos_2pi8(float8 u, float8* s_out, float8* c_out) {
+    const float8 t = 4.0f * u;
+    const float8 q = rint(t);
+    float8 s, c;
+    sincos_quarter_pi8(2.0f * (t - q), &s, &c);
+    // Quarter turn k: (s, c), (c, -s), (-s, -c), (-c, s).
+    const int8 k = convert_int8(q) & 3;
+    const int8 swap = (k & 1) != 0;
+    const float8 ss = select(s, c, swap), cc = select(c, s, swap);
+    *s_out = as_float8(as_int8(ss) ^ ((k & 2) << 30));
+    *c_out = as_float8(as_int8(cc) ^ (((k + 1) & 2) << 30));
+}
+#endif
+
 #endif // MLTEDIT_TRIG_H

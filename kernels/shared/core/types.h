@@ -16,6 +16,10 @@
 #define MLT_PRIM_HAS_NORMALS 1u // triangle: vertices carry shading normals
 #define MLT_PRIM_FLIP_NORMAL 2u // ReverseOrientation xor a handedness-swapping transform
 #define MLT_PRIM_HAS_UV 4u      // triangle: vertices carry uv; else pbrt-v4's (0,0), (1,0), (1,1)
+// Triangle: it has shading normals, and they are its face's own (within 1e-6 of parallel: a flat
+// mesh written with normals), so path tracing's lanes (path_lanes.h) may shade it with the face
+// normal. Set by host/upload/geometry.cpp; nothing else reads it.
+#define MLT_PRIM_FLAT_NORMALS 8u
 
 // An 8-wide BVH node, 256 bytes (host/upload/bvh8.h builds it, bvh_traverse.h walks it). The
 // eight children's boxes are stored by axis and bound (lo_x[0..7], hi_x[0..7], ...), so one slab
@@ -151,8 +155,15 @@ typedef struct {
     uint tex_alpha_x;     // float roughness -> alpha_x (remapped when tex_flags says so)
     uint tex_alpha_y;     // float roughness -> alpha_y
     uint tex_flags;       // MLT_MAT_TEX_* bits
-    uint pad[2];
+    // What path tracing's lanes (path_lanes.h) can shade of it lane-wide: MLT_LANE_CLASS_*, a
+    // function of the fields above, set with the material tables (host/upload/lane_support.h).
+    uint lane_class;
+    uint pad;
 } Material;
+
+#define MLT_LANE_CLASS_NONE 0u      // only the scalar path sampler (the lanes' per-lane fallback)
+#define MLT_LANE_CLASS_DIFFUSE 1u   // untextured diffuse
+#define MLT_LANE_CLASS_CONDUCTOR 2u // untextured isotropic rough conductor (alpha >= smooth)
 
 // Material.tex_flags: a textured roughness becomes alpha = sqrt(roughness) (remaproughness).
 #define MLT_MAT_TEX_REMAP_ROUGHNESS 1u

@@ -89,6 +89,16 @@ MLT_FN float offset_lane(float p, float n) {
     return fabs(p) < origin ? p + float_scale * n : moved;
 }
 
+#ifdef __OPENCL_C_VERSION__
+// offset_lane in eight lanes (kernels/shared/integrator/path_lanes.h).
+MLT_FN float8 offset_lane8(float8 p, float8 n) {
+    const int8 of = convert_int8(256.0f * n); // truncation, as (int) does
+    const int8 ip = as_int8(p);
+    const float8 moved = as_float8(select(ip + of, ip - of, p < 0.0f));
+    return select(moved, p + (1.0f / 65536.0f) * n, fabs(p) < 1.0f / 32.0f);
+}
+#endif
+
 // p moved off the surface with geometric normal ng to the side that `dir` points into.
 MLT_FN float3 offset_ray_origin(float3 p, float3 ng, float3 dir) {
     float3 n = dot(ng, dir) < 0.0f ? -ng : ng;
