@@ -15,7 +15,9 @@
 #
 # Cases (CASES, default "cornell veach coffee"): the Cornell box 256x256, veach-mis 320x180 and
 # coffee 200x250 (--lenient) at 8 spp, and "terrain" at 256x256 and 4 spp from the scene in
-# TERRAIN (bench/gen_mesh.py writes it). bench_pathtrace --maxdepth 5 --repeat 3 --rr off.
+# TERRAIN (bench/gen_mesh.py writes it); "cornell-EDIT" is the bundled Cornell box with
+# scenes/cornell-box/edits/EDIT.pbrt (cornell-shortbox-glass), 256x256, 8 spp. bench_pathtrace
+# --maxdepth 5 --repeat 3 --rr off.
 set -euo pipefail
 N=${1:-8}
 HERE=$(cd "$(dirname "$0")" && pwd)
@@ -35,6 +37,7 @@ for i in $(seq "$N"); do
       veach) args="$SH/veach-mis/scene-v4.pbrt --resolution 320x180 --spp 8" ;;
       coffee) args="$SH/coffee/scene-v4.pbrt --lenient --resolution 200x250 --spp 8" ;;
       terrain) args="${TERRAIN:?set TERRAIN to the scene of bench/gen_mesh.py} --resolution 256x256 --spp 4" ;;
+      cornell-*) args="$HERE/../scenes/cornell-box/scene.pbrt --edit $HERE/../scenes/cornell-box/edits/${c#cornell-}.pbrt --resolution 256x256 --spp 8" ;;
       *) echo "ab_paired.sh: unknown case $c" >&2; exit 2 ;;
     esac
     taskset -c $ca "$A" $args --maxdepth 5 --repeat 3 --rr off > "$RUNS/A" 2>&1 &

@@ -11,7 +11,8 @@ variant is used where Debian's libllvm19 is installed (else that variant is repo
 
 Both render ../shared/peers' scene: the same camera, geometry, materials and light at 256x256,
 pbrt maxdepth 5 (Mitsuba's max_depth 6), Russian roulette off in both (Mitsuba rr_depth 1000,
-mltedit --rr off; mltedit's default, --rr on, is a second row). Each renderer's own render time,
+mltedit --rr off; mltedit's default, --rr on, is a second row, and --lanes off, the kernel
+without SIMD lanes, a third). Each renderer's own render time,
 without start-up, scene load or compile (Mitsuba: after a warm-up render that JIT-compiles;
 mltedit: its "render S" figure, kernels from the program cache after the first round). Threads:
 dr.set_thread_count for Mitsuba, POCL_MAX_PTHREAD_COUNT for mltedit. Medians over the rounds;
@@ -76,11 +77,12 @@ def mitsuba_seconds(python, variant, spp, threads):
     return float(m.group(1))
 
 
-def mltedit_seconds(build, spp, threads, rr):
+def mltedit_seconds(build, spp, threads, rr, lanes="on"):
     env = dict(os.environ, POCL_MAX_PTHREAD_COUNT=str(threads))
     scene = os.path.join(bl.SHARED, "cornell-box", "scene-v4.pbrt")
     out = subprocess.run([os.path.join(build, "mltedit"), "render", scene, "--spp", str(spp),
-                          "--resolution", "256x256", "--maxdepth", "5", "--rr", rr, "-o",
+                          "--resolution", "256x256", "--maxdepth", "5", "--rr", rr,
+                          "--lanes", lanes, "-o",
                           "/tmp/peers-mltedit.exr"], capture_output=True, text=True, env=env)
     m = re.search(r"render ([0-9.]+) s", out.stderr)
     if not m:
@@ -112,7 +114,9 @@ def main():
                ("mltedit `render --integrator path --rr off`",
                 lambda t: mltedit_seconds(args.build, args.spp, t, "off")),
                ("mltedit `render --integrator path` (--rr on, the default)",
-                lambda t: mltedit_seconds(args.build, args.spp, t, "on"))]
+                lambda t: mltedit_seconds(args.build, args.spp, t, "on")),
+               ("mltedit `--rr off --lanes off` (render_pt, one path per work-item)",
+                lambda t: mltedit_seconds(args.build, args.spp, t, "off", "off"))]
     if args.probe:
         runners.append(("issue 12's probe `bench_wavefront --shade paths8` (not the product)",
                         lambda t: probe_seconds(args.build, args.spp, t)))

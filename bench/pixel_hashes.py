@@ -4,8 +4,8 @@ method, so a refactoring can show that it changed no pixel, bit for bit.
 
     bench/pixel_hashes.py [--build build] [--check bench/results/pixel-hashes.txt]
 
-Renders, on the bundled Cornell box (32x32) and the shared veach-mis (48x27): path, pssmlt and
-difference (`render --integrator`), and the rerender methods ours, rjn16, rjn16-mlt and pssmlt
+Renders, on the bundled Cornell box (32x32) and the shared veach-mis (48x27): path (with and
+without `--lanes off`), pssmlt and difference (`render --integrator`), and the rerender methods ours, rjn16, rjn16-mlt and pssmlt
 (with a 16-spp source of S, path traced into a scratch cache). Each line is
 `name sha256`, where the hash covers every layer's name and float data (bench_exr_pixels), not the
 metadata, whose timings differ between runs. With --check, the lines must equal the file's, and
@@ -36,6 +36,9 @@ SCENES = [
 def renders(scene, edit, resolution, maxdepth):
     common = ["--resolution", resolution, "--maxdepth", maxdepth, "--seed", "7", "-q"]
     yield "path", ["render", scene, "--spp", "8", "--integrator", "path"] + common
+    # render_pt, where "path" took a lane kernel (the same bits as "path" elsewhere).
+    yield "path-scalar", ["render", scene, "--spp", "8", "--integrator", "path",
+                          "--lanes", "off"] + common
     yield "pssmlt", ["render", scene, "--spp", "8", "--integrator", "pssmlt"] + common
     yield "difference", ["render", scene, "--edit", edit, "--spp", "8", "--integrator",
                          "difference"] + common
