@@ -107,14 +107,14 @@ std::string mlt_fields(const MltResult& r, double spp, uint32_t dims) {
         "mutations_per_s_with_bootstrap={:.4g} seconds_chains={:.3f} seconds_bootstrap={:.3f} "
         "acceptance_large={} acceptance_small={} acceptance_flip={} clamped_splats={} "
         "nonfinite={} state_bytes={} bytes_per_chain_dim={:.2f} peak_rss_mib={:.0f} "
-        "rays_per_mutation={:.2f} rays_per_s={:.4g}",
+        "rays_per_mutation={:.2f} rays_per_s={:.4g} kernel={}",
         spp, r.chains, r.batches, r.mutations, chain_rate(r), r.mutations / total, r.seconds_chains,
         r.seconds_bootstrap, acceptance(r.stats, MLT_STAT_LARGE_PROPOSED),
         acceptance(r.stats, MLT_STAT_SMALL_PROPOSED), acceptance(r.stats, MLT_STAT_FLIP_PROPOSED),
         r.stats.counts[MLT_STAT_CLAMPED], r.stats.counts[MLT_STAT_NONFINITE], r.state_bytes,
         (double)r.state_bytes / ((double)r.chains * dims), peak_rss_mib(),
         (double)r.stats.counts[MLT_STAT_RAYS] / (double)r.mutations,
-        (double)r.stats.counts[MLT_STAT_RAYS] / r.seconds_chains);
+        (double)r.stats.counts[MLT_STAT_RAYS] / r.seconds_chains, r.kernel);
 }
 
 std::vector<int> parse_counts(const std::string& list) {
@@ -161,6 +161,11 @@ int main(int argc, char** argv) {
                    "chains' per-mutation cost without it, comparable with the earlier runs in "
                    "bench/results; mltedit's default is on)")
         ->check(CLI::IsMember({"on", "off"}));
+    std::string lanes = "auto";
+    app.add_option("--lanes", lanes,
+                   "float8 lanes for path tracing and the single-scene chains alike: auto (the "
+                   "product's default: on for CPU devices), on or off")
+        ->check(CLI::IsMember({"auto", "on", "off"}));
     CLI11_PARSE(app, argc, argv);
     try {
         SceneOverrides ov;
@@ -169,6 +174,7 @@ int main(int argc, char** argv) {
         ov.max_depth = max_depth;
         if (!(mo.spp > 0)) throw std::runtime_error("--spp must be positive");
         mo.russian_roulette = rr == "on";
+        mo.lanes = lanes == "on" ? LaneMode::On : lanes == "off" ? LaneMode::Off : LaneMode::Auto;
         const std::vector<int> sweep_counts =
             sweep.empty() ? std::vector<int>{} : parse_counts(sweep);
         const bool warmup = !no_warmup;
@@ -195,6 +201,7 @@ int main(int argc, char** argv) {
         pt.seed = mo.seed;
         pt.quiet = true;
         pt.russian_roulette = mo.russian_roulette; // like for like with the chains
+        pt.lanes = mo.lanes;
         if (warmup) {
             PathTraceOptions w = pt;
             w.spp = 1;
@@ -237,9 +244,9 @@ int main(int argc, char** argv) {
         }
         const double pt_rate = best.paths / best.seconds;
         fmt::print("run=pt {} spp={} paths={} paths_per_s={:.4g} rays_per_s={:.4g} "
-                   "rays_per_path={:.2f} seconds={:.3f} peak_rss_mib={:.0f}\n",
+                   "rays_per_path={:.2f} seconds={:.3f} peak_rss_mib={:.0f} kernel={}\n",
                    ctx, pt.spp, best.paths, pt_rate, best.rays / best.seconds,
-                   (double)best.rays / best.paths, best.seconds, peak_rss_mib());
+                   (double)best.rays / best.paths, best.seconds, peak_rss_mib(), best.kernel);
         std::fflush(stdout);
 
         // Chain-count sweep: fixed total mutations, single-scene PSSMLT at each count.

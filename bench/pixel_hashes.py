@@ -4,8 +4,8 @@ method, so a refactoring can show that it changed no pixel, bit for bit.
 
     bench/pixel_hashes.py [--build build] [--check bench/results/pixel-hashes.txt]
 
-Renders, on the bundled Cornell box (32x32) and the shared veach-mis (48x27): path (with and
-without `--lanes off`), pssmlt and difference (`render --integrator`), and the rerender methods ours, rjn16, rjn16-mlt and pssmlt
+Renders, on the bundled Cornell box (32x32) and the shared veach-mis (48x27): path and pssmlt
+(each with and without `--lanes off`), and difference (`render --integrator`), and the rerender methods ours, rjn16, rjn16-mlt and pssmlt
 (with a 16-spp source of S, path traced into a scratch cache). Each line is
 `name sha256`, where the hash covers every layer's name and float data (bench_exr_pixels), not the
 metadata, whose timings differ between runs. With --check, the lines must equal the file's, and
@@ -40,6 +40,9 @@ def renders(scene, edit, resolution, maxdepth):
     yield "path-scalar", ["render", scene, "--spp", "8", "--integrator", "path",
                           "--lanes", "off"] + common
     yield "pssmlt", ["render", scene, "--spp", "8", "--integrator", "pssmlt"] + common
+    # mlt_step, where "pssmlt" took a lane kernel (mlt_step_lanes*).
+    yield "pssmlt-scalar", ["render", scene, "--spp", "8", "--integrator", "pssmlt",
+                            "--lanes", "off"] + common
     yield "difference", ["render", scene, "--edit", edit, "--spp", "8", "--integrator",
                          "difference"] + common
     for method in ("ours", "rjn16", "rjn16-mlt", "pssmlt"):

@@ -7,8 +7,10 @@
 //              it, replayed exactly
 //   mlt_pool_splat  the pool's samples into the films, once b' is fixed
 //   mlt_step   `mutations` Metropolis steps per chain, splatting expected values and counting
-//              the states each pixel holds (visits)
+//              the states each pixel holds (visits); mlt_step_lanes* the same for eight
+//              single-scene chains per work-item, their paths traced in float8 lanes
 #include "kernels/shared/integrator/mlt_chain.h"
+#include "kernels/shared/integrator/path_lanes.h"
 
 MLT_FN uint mlt_random_scene(float u) {
     return u < 0.5f ? 0u : 1u;
@@ -240,31 +242,20 @@ __kernel void mlt_flush(MltParams p, float sign, uint count, __global const floa
     if (count) stats[(size_t)c * MLT_STAT_COUNT + MLT_STAT_CLAMPED] += clamped;
 }
 
-__kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float* importance,
-                       __global const uint* pixel_cdf, __global float* u_cur,
-                       __global float* u_prop, __global ChainState* states,
-                       __global long* film_a, __global long* film_b, __global long* film_s,
-                       __global uint* stats, __global uint* visits, __global long* moments) {
-    uint c = p.first + get_global_id(0);
-    if (c >= p.last) return;
-    SceneView sc = MLT_SCENE_VIEW();
-    uint batch = c / p.chains_per_batch;
-    const BatchFilms f = mlt_batch_films(&p, batch, film_a, film_b, film_s, moments);
-    ChainState st = states[c];
+// One chain's working copy during a launch of mlt_step: its state, its two vectors, its stream,
+// its counters, and the step in progress (propose, then accept or reject).
+typedef struct {
+    ChainState st;
     // The current state's vector and the proposal's, in the chain's slots of u_cur and u_prop
     // by ChainState.u_in_prop. Every step writes the whole proposal (mlt_mutate_all,
     // mlt_uniform_all), so an accepted one becomes the current vector where it lies.
-    __global float* uc = (st.u_in_prop ? u_prop : u_cur) + (size_t)c * p.dims;
-    __global float* up = (st.u_in_prop ? u_cur : u_prop) + (size_t)c * p.dims;
-    Rng rng = rng_make(rng_key(MLT_RNG_CHAIN, p.seed, batch, c % p.chains_per_batch));
-    rng.counter = st.rng_counter;
+    __global float* uc;
+    __global float* up;
+    Rng rng;
+    BatchFilms f;
     uint count[MLT_STAT_COUNT];
-    for (uint k = 0; k < MLT_STAT_COUNT; ++k)
-        count[k] = 0u;
-    const int two_scenes = info.num_scenes == 2u;
-    const float log2_ratio = log2(p.s2 / p.s1);
     // The large steps' density at the current state's pixel, updated when the state changes.
-    float q_x = mlt_large_density(&p, pixel_cdf, st.pixel);
+    float q_x;
     // The current state's splat is deferred (issue 12): its value C / I times m is fixed while
     // the state stays, and a splat is linear in its weight, so the weights 1 - a of the steps it
     // survives (and, from the step that proposed it, its proposal weight) are summed in w_cur and
@@ -275,99 +266,233 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, __global const float*
     // interleaved runs). The same films up to fixed-point rounding. Summing the fixed-point
     // amounts instead, bit for bit the films of one splat per state and step, measured 3.5 %
     // slower than splatting each at once.
-    float w_cur = p.splat ? st.pending_w : 0.0f;
-    uint n_cur = p.splat ? st.pending_n : 0u;
+    float w_cur;
+    uint n_cur;
+    // The step in progress: a large step?, the proposal's scene, whether it flips the scene.
+    int large, flip;
+    uint r;
+} ChainStep;
 
-    for (uint m = 0; m < p.mutations; ++m) {
-        int large = rng_next(&rng) < p.p_large;
+// Chain c's working copy at the start of a launch.
+MLT_FN void mlt_chain_begin(ChainStep* cs, const MltParams* p, uint c, __global float* u_cur,
+                            __global float* u_prop, __global const ChainState* states,
+                            __global const uint* pixel_cdf, __global long* film_a,
+                            __global long* film_b, __global long* film_s, __global long* moments) {
+    const uint batch = c / p->chains_per_batch;
+    cs->f = mlt_batch_films(p, batch, film_a, film_b, film_s, moments);
+    cs->st = states[c];
+    cs->uc = (cs->st.u_in_prop ? u_prop : u_cur) + (size_t)c * p->dims;
+    cs->up = (cs->st.u_in_prop ? u_cur : u_prop) + (size_t)c * p->dims;
+    cs->rng = rng_make(rng_key(MLT_RNG_CHAIN, p->seed, batch, c % p->chains_per_batch));
+    cs->rng.counter = cs->st.rng_counter;
+    for (uint k = 0; k < MLT_STAT_COUNT; ++k)
+        cs->count[k] = 0u;
+    cs->q_x = mlt_large_density(p, pixel_cdf, cs->st.pixel);
+    cs->w_cur = p->splat ? cs->st.pending_w : 0.0f;
+    cs->n_cur = p->splat ? cs->st.pending_n : 0u;
+}
+
+// A step's proposal: into cs->up, with its scene cs->r (ALGORITHM.md §3: a large step draws
+// every coordinate afresh, a small one perturbs each by Kelemen's step).
+MLT_FN void mlt_chain_propose(ChainStep* cs, const MltParams* p, const SceneInfo* info,
+                              __global const uint* pixel_cdf, float log2_ratio) {
+    Rng* rng = &cs->rng;
+    __global float* up = cs->up;
+    const int large = rng_next(rng) < p->p_large;
+    if (large) {
+        mlt_uniform_all(up, p->dims, rng);
+        if (p->large_by_importance) {
+            // The pixel from the importance (the mutation's spare draw), the raster
+            // position uniform within it from u0 and u1.
+            const uint bits = (uint)(rng_bits(rng, rng->counter) >> 32);
+            ++rng->counter;
+            const uint j = mlt_sample_pixel(pixel_cdf, p->pixels, bits);
+            const float below_one = 0.99999994f;
+            up[0] = fmin(((float)(j % info->width) + up[0]) / (float)info->width, below_one);
+            up[1] = fmin(((float)(j / info->width) + up[1]) / (float)info->height, below_one);
+        }
+    } else {
+        mlt_mutate_all(cs->uc, up, p->dims, rng, p->s2, log2_ratio);
+    }
+    uint r = cs->st.scene;
+    int flip = 0;
+    if (info->num_scenes == 2u) {
         if (large) {
-            mlt_uniform_all(up, p.dims, &rng);
-            if (p.large_by_importance) {
-                // The pixel from the importance (the mutation's spare draw), the raster
-                // position uniform within it from u0 and u1.
-                const uint bits = (uint)(rng_bits(&rng, rng.counter) >> 32);
-                ++rng.counter;
-                const uint j = mlt_sample_pixel(pixel_cdf, p.pixels, bits);
-                const float below_one = 0.99999994f;
-                up[0] = fmin(((float)(j % info.width) + up[0]) / (float)info.width, below_one);
-                up[1] = fmin(((float)(j / info.width) + up[1]) / (float)info.height, below_one);
-            }
-        } else {
-            mlt_mutate_all(uc, up, p.dims, &rng, p.s2, log2_ratio);
+            r = mlt_random_scene(rng_next(rng));
+        } else if (rng_next(rng) < p->p_flip) {
+            r = 1u - r;
+            flip = 1;
         }
-        uint r = st.scene;
-        int flip = 0;
-        if (two_scenes) {
-            if (large) {
-                r = mlt_random_scene(rng_next(&rng));
-            } else if (rng_next(&rng) < p.p_flip) {
-                r = 1u - r;
-                flip = 1;
-            }
-        }
+    }
+    cs->large = large;
+    cs->flip = flip;
+    cs->r = r;
+}
+
+// The step's end, given the proposal's path pr at `pixel`: the acceptance, the expected-value
+// splats and the move.
+MLT_FN void mlt_chain_accept(ChainStep* cs, const MltParams* p, __global const float* importance,
+                             __global const uint* pixel_cdf, __global uint* visits,
+                             PathResult* pr, uint pixel) {
+    ChainState* st = &cs->st;
+    const int large = cs->large;
+    const float imp = mlt_importance(p, importance, pixel);
+    const float I = mlt_checked_target(p, pr, imp, &cs->count[MLT_STAT_NONFINITE]);
+    cs->count[MLT_STAT_RAYS] += pr->rays;
+    // The large steps' density at the proposal's pixel (q_x: at the current state's).
+    const float q_y = mlt_large_density(p, pixel_cdf, pixel);
+    // Small steps are symmetric: min(1, I' / I). A large step drawn with density q is an
+    // independence proposal: min(1, I' q(x) / (I q(y))), the same when q = 1.
+    const float ratio = large ? (I * cs->q_x) / (st->target * q_y) : I / st->target;
+    const float a = st->target > 0.0f ? fmin(1.0f, ratio) : 1.0f;
+    if (large) {
+        // An independent sample of I / q, q its density relative to uniform, whose mean is
+        // mean(I): into b-hat_k (ALGORITHM.md §3.1), summed in the chain's order
+        // (deterministic), Kahan-compensated.
+        const float yk = I / q_y - st->large_comp;
+        const float t = st->large_sum + yk;
+        st->large_comp = (t - st->large_sum) - yk;
+        st->large_sum = t;
+    }
+
+    // Expected-value splats of both states (ALGORITHM.md §3); under §3.1 a large step's
+    // proposal also counts as an independent sample: weight a + 1. The current state's share
+    // 1 - a joins its deferred weight; the proposal's is splatted now if it is rejected, and
+    // becomes the new state's deferred weight if it is accepted.
+    const float wy = a + (large && p->lambda_b > 0.0f ? 1.0f : 0.0f);
+    cs->w_cur += 1.0f - a;
+    const int accept = rng_next(&cs->rng) < a;
+    const uint kind = large ? MLT_STAT_LARGE_PROPOSED
+                            : (cs->flip ? MLT_STAT_FLIP_PROPOSED : MLT_STAT_SMALL_PROPOSED);
+    ++cs->count[kind];
+    if (accept) {
+        ++cs->count[kind + 1u];
+        if (p->splat)
+            mlt_flush_state(cs->f, p, importance, visits, st, cs->q_x, cs->w_cur, cs->n_cur,
+                            &cs->count[MLT_STAT_CLAMPED]);
+        __global float* held = cs->uc;
+        cs->uc = cs->up;
+        cs->up = held;
+        st->u_in_prop ^= 1u;
+        st->target = I;
+        st->c_s[0] = pr->c[0].x, st->c_s[1] = pr->c[0].y, st->c_s[2] = pr->c[0].z;
+        st->c_t[0] = pr->c[1].x, st->c_t[1] = pr->c[1].y, st->c_t[2] = pr->c[1].z;
+        st->pixel = pixel;
+        st->scene = cs->r;
+        cs->q_x = q_y;
+        cs->w_cur = wy;
+        cs->n_cur = 0u;
+    } else if (p->splat) {
+        mlt_splat_state(cs->f.a, cs->f.b, cs->f.s, cs->f.m, p, pixel, pr->c[0], pr->c[1], I, imp,
+                        q_y, wy, &cs->count[MLT_STAT_CLAMPED]);
+    }
+    // Where the chain is after this step: the per-pixel sample count of the image.
+    ++cs->n_cur;
+}
+
+// Chain c's state and counters back after the launch; what is still pending, mlt_flush adds
+// when the films are read.
+MLT_FN void mlt_chain_end(ChainStep* cs, const MltParams* p, uint c, __global ChainState* states,
+                          __global uint* stats) {
+    cs->st.pending_w = p->splat ? cs->w_cur : 0.0f;
+    cs->st.pending_n = p->splat ? cs->n_cur : 0u;
+    cs->st.rng_counter = cs->rng.counter;
+    states[c] = cs->st;
+    for (uint k = 0; k < MLT_STAT_COUNT; ++k)
+        stats[(size_t)c * MLT_STAT_COUNT + k] += cs->count[k];
+}
+
+// The chain kernels' arguments after the scene's and MltParams.
+#define MLT_STEP_ARGS                                                                              \
+    __global const float *importance, __global const uint *pixel_cdf, __global float *u_cur,       \
+        __global float *u_prop, __global ChainState *states, __global long *film_a,                \
+        __global long *film_b, __global long *film_s, __global uint *stats,                        \
+        __global uint *visits, __global long *moments
+
+__kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, MLT_STEP_ARGS) {
+    uint c = p.first + get_global_id(0);
+    if (c >= p.last) return;
+    SceneView sc = MLT_SCENE_VIEW();
+    ChainStep cs;
+    mlt_chain_begin(&cs, &p, c, u_cur, u_prop, states, pixel_cdf, film_a, film_b, film_s, moments);
+    const float log2_ratio = log2(p.s2 / p.s1);
+    for (uint m = 0; m < p.mutations; ++m) {
+        mlt_chain_propose(&cs, &p, &info, pixel_cdf, log2_ratio);
         SampleSource src;
-        src.stored = up;
+        src.stored = cs.up;
         src.key = 0;
         uint pixel;
-        PathResult pr = mlt_evaluate(&sc, &p, &src, up[0], up[1], r, &pixel);
-        float imp = mlt_importance(&p, importance, pixel);
-        float I = mlt_checked_target(&p, &pr, imp, &count[MLT_STAT_NONFINITE]);
-        count[MLT_STAT_RAYS] += pr.rays;
-        // The large steps' density at the proposal's pixel (q_x: at the current state's).
-        const float q_y = mlt_large_density(&p, pixel_cdf, pixel);
-        // Small steps are symmetric: min(1, I' / I). A large step drawn with density q is an
-        // independence proposal: min(1, I' q(x) / (I q(y))), the same when q = 1.
-        const float ratio = large ? (I * q_x) / (st.target * q_y) : I / st.target;
-        float a = st.target > 0.0f ? fmin(1.0f, ratio) : 1.0f;
-        if (large) {
-            // An independent sample of I / q, q its density relative to uniform, whose mean is
-            // mean(I): into b-hat_k (ALGORITHM.md §3.1), summed in the chain's order
-            // (deterministic), Kahan-compensated.
-            float yk = I / q_y - st.large_comp;
-            float t = st.large_sum + yk;
-            st.large_comp = (t - st.large_sum) - yk;
-            st.large_sum = t;
-        }
-
-        // Expected-value splats of both states (ALGORITHM.md §3); under §3.1 a large step's
-        // proposal also counts as an independent sample: weight a + 1. The current state's share
-        // 1 - a joins its deferred weight; the proposal's is splatted now if it is rejected, and
-        // becomes the new state's deferred weight if it is accepted.
-        const float wy = a + (large && p.lambda_b > 0.0f ? 1.0f : 0.0f);
-        w_cur += 1.0f - a;
-        int accept = rng_next(&rng) < a;
-        uint kind = large ? MLT_STAT_LARGE_PROPOSED
-                          : (flip ? MLT_STAT_FLIP_PROPOSED : MLT_STAT_SMALL_PROPOSED);
-        ++count[kind];
-        if (accept) {
-            ++count[kind + 1u];
-            if (p.splat)
-                mlt_flush_state(f, &p, importance, visits, &st, q_x, w_cur, n_cur,
-                                &count[MLT_STAT_CLAMPED]);
-            __global float* held = uc;
-            uc = up;
-            up = held;
-            st.u_in_prop ^= 1u;
-            st.target = I;
-            st.c_s[0] = pr.c[0].x, st.c_s[1] = pr.c[0].y, st.c_s[2] = pr.c[0].z;
-            st.c_t[0] = pr.c[1].x, st.c_t[1] = pr.c[1].y, st.c_t[2] = pr.c[1].z;
-            st.pixel = pixel;
-            st.scene = r;
-            q_x = q_y;
-            w_cur = wy;
-            n_cur = 0u;
-        } else if (p.splat) {
-            mlt_splat_state(f.a, f.b, f.s, f.m, &p, pixel, pr.c[0], pr.c[1], I, imp, q_y, wy,
-                            &count[MLT_STAT_CLAMPED]);
-        }
-        // Where the chain is after this step: the per-pixel sample count of the image.
-        ++n_cur;
+        PathResult pr = mlt_evaluate(&sc, &p, &src, cs.up[0], cs.up[1], cs.r, &pixel);
+        mlt_chain_accept(&cs, &p, importance, pixel_cdf, visits, &pr, pixel);
     }
-    // Still pending at the launch's end: mlt_flush adds it when the films are read.
-    st.pending_w = p.splat ? w_cur : 0.0f;
-    st.pending_n = p.splat ? n_cur : 0u;
-    st.rng_counter = rng.counter;
-    states[c] = st;
-    for (uint k = 0; k < MLT_STAT_COUNT; ++k)
-        stats[(size_t)c * MLT_STAT_COUNT + k] += count[k];
+    mlt_chain_end(&cs, &p, c, states, stats);
+}
+
+// mlt_step for eight chains per work-item, chains 8 g .. 8 g + 7 after p.first (issue 12): each
+// chain proposes and accepts on its own, exactly as in mlt_step, and the eight proposals' paths
+// are traced together and shaded in float8 lanes (path_lanes.h's trace_chains8), as the path
+// tracer's lanes trace a pixel's samples. One scene only (the luminance target: pssmlt,
+// rjn16-mlt), for the scenes host/upload/lane_support.h admits; conductor, fallback, lights_any
+// are its kernel's constants (render_pt_lanes*'s). The proposals' vectors are read where
+// mlt_chain_propose wrote them; the same estimator as mlt_step, other bits (the lanes' arithmetic
+// order). The work-item's rays are counted in its first chain's counters.
+MLT_LANE_FN void mlt_step_lanes8(const SceneView* sc, const MltParams* p, const int conductor,
+                                 const int fallback, const int lights_any,
+                                 __global const float* importance, __global const uint* pixel_cdf,
+                                 __global float* u_cur, __global float* u_prop,
+                                 __global ChainState* states, __global long* film_a,
+                                 __global long* film_b, __global long* film_s,
+                                 __global uint* stats, __global uint* visits,
+                                 __global long* moments) {
+    const uint c0 = p->first + MLT_LANES * get_global_id(0);
+    if (c0 >= p->last) return;
+    const uint n = min(MLT_LANES, p->last - c0);
+    ChainStep cs[MLT_LANES];
+    for (uint j = 0; j < n; ++j)
+        mlt_chain_begin(&cs[j], p, c0 + j, u_cur, u_prop, states, pixel_cdf, film_a, film_b,
+                        film_s, moments);
+    const float log2_ratio = log2(p->s2 / p->s1);
+    const uint rr_base = mlt_rr_base(p, &sc->info);
+    const uint alive = (1u << n) - 1u;
+    for (uint m = 0; m < p->mutations; ++m) {
+        const MLT_GLOBAL float* u[MLT_LANES];
+        for (uint j = 0; j < MLT_LANES; ++j) {
+            if (j < n) mlt_chain_propose(&cs[j], p, &sc->info, pixel_cdf, log2_ratio);
+            u[j] = cs[j < n ? j : 0u].up; // idle lanes read lane 0's vector (trace_chains8)
+        }
+        float vr[MLT_LANES], vg[MLT_LANES], vb[MLT_LANES];
+        uint rays = 0u;
+        trace_chains8(sc, u, alive, rr_base, conductor, fallback, lights_any, vr, vg, vb, &rays);
+        for (uint j = 0; j < n; ++j) {
+            PathResult pr;
+            pr.c[0] = (float3)(vr[j], vg[j], vb[j]);
+            pr.c[1] = (float3)(0.0f);
+            pr.rays = j == 0u ? rays : 0u;
+            const uint pixel = mlt_pixel(&sc->info, u[j][0], u[j][1]);
+            mlt_chain_accept(&cs[j], p, importance, pixel_cdf, visits, &pr, pixel);
+        }
+    }
+    for (uint j = 0; j < n; ++j)
+        mlt_chain_end(&cs[j], p, c0 + j, states, stats);
+}
+
+#define MLT_STEP_LANES_CALL(conductor, fallback, lights_any)                                       \
+    SceneView sc = MLT_SCENE_VIEW();                                                               \
+    mlt_step_lanes8(&sc, &p, conductor, fallback, lights_any, importance, pixel_cdf, u_cur,        \
+                    u_prop, states, film_a, film_b, film_s, stats, visits, moments)
+
+__kernel void mlt_step_lanes(MLT_SCENE_KERNEL_ARGS, MltParams p, MLT_STEP_ARGS) {
+    MLT_STEP_LANES_CALL(0, 0, 0);
+}
+
+__kernel void mlt_step_lanes_conductor(MLT_SCENE_KERNEL_ARGS, MltParams p, MLT_STEP_ARGS) {
+    MLT_STEP_LANES_CALL(1, 0, 0);
+}
+
+__kernel void mlt_step_lanes_mixed(MLT_SCENE_KERNEL_ARGS, MltParams p, MLT_STEP_ARGS) {
+    MLT_STEP_LANES_CALL(1, 1, 0);
+}
+
+__kernel void mlt_step_lanes_any(MLT_SCENE_KERNEL_ARGS, MltParams p, MLT_STEP_ARGS) {
+    MLT_STEP_LANES_CALL(1, 1, 1);
 }

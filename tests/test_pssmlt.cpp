@@ -5,6 +5,7 @@
 #include "tests/support/render_harness.h"
 #include "tests/support/stats.h"
 #include "kernels/shared/integrator/mlt_chain.h"
+#include "meshio/edit.h"
 
 #include <catch2/catch.hpp>
 
@@ -140,6 +141,42 @@ TEST_CASE("PSSMLT and path tracing converge to the same image", "[pssmlt]") {
     double small = mlt.stats.acceptance(MLT_STAT_SMALL_PROPOSED);
     CHECK(large > 0.01);
     CHECK(small > large);
+}
+
+TEST_CASE("PSSMLT's chains eight per work-item (float8 lanes) and one per work-item both "
+          "converge to path tracing",
+          "[pssmlt][lanes]") {
+    // mlt_step_lanes* run the same chains as mlt_step with their proposals' paths traced in
+    // lanes (kernels/pssmlt.cl): diffuse only, a rough conductor, and a dielectric shaded by
+    // the scalar fallback lane by lane. 1020 chains in 12 batches of 85: the last work-item is
+    // masked, and work-items hold chains of two batches.
+    const std::string edits = MLTEDIT_SOURCE_DIR "/scenes/cornell-box/edits/";
+    struct Case {
+        const char* edit;
+        const char* kernel;
+    };
+    for (const Case& c :
+         {Case{"", "mlt_step_lanes"}, Case{"tallbox-gold.pbrt", "mlt_step_lanes_conductor"},
+          Case{"shortbox-glass.pbrt", "mlt_step_lanes_mixed"}}) {
+        INFO(c.edit);
+        const SceneDesc box =
+            *c.edit ? apply_edit(test::cornell_box(), edits + c.edit) : test::cornell_box();
+        RenderedImage ref = test::render_desc(box, 1024, 31, test::small_box());
+        for (LaneMode lanes : {LaneMode::On, LaneMode::Off}) {
+            INFO((lanes == LaneMode::On ? "lanes on" : "lanes off"));
+            MltOptions o = converging_options(8);
+            o.chains = 1020;
+            o.batches = 12;
+            o.lanes = lanes;
+            MltResult mlt = test::mlt_desc(box, nullptr, o, test::small_box());
+            CHECK(mlt.kernel == (lanes == LaneMode::On ? c.kernel : "mlt_step"));
+            check_matches_reference(mlt, ref);
+            // Every chain stepped: its counters hold all of its proposals.
+            const uint64_t proposed = mlt.stats.counts[MLT_STAT_LARGE_PROPOSED] +
+                                      mlt.stats.counts[MLT_STAT_SMALL_PROPOSED];
+            CHECK(proposed == mlt.mutations);
+        }
+    }
 }
 
 TEST_CASE("PSSMLT with Russian roulette converges to path tracing without", "[pssmlt][rr]") {

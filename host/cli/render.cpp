@@ -59,6 +59,10 @@ std::optional<SceneDesc> load_target(const RenderCli& c, const SceneDesc& source
     return target;
 }
 
+LaneMode lane_mode(const std::string& lanes) {
+    return lanes == "off" ? LaneMode::Off : lanes == "on" ? LaneMode::On : LaneMode::Auto;
+}
+
 RenderedImage render_image(const RenderCli& c, Device& device, const cl::Program& program,
                            const DeviceScene& scene, int spp, SamplingControl* control,
                            const std::function<void(const RenderedImage&)>& on_snapshot,
@@ -69,9 +73,7 @@ RenderedImage render_image(const RenderCli& c, Device& device, const cl::Program
         pt.seed = c.o.seed;
         pt.quiet = c.o.quiet;
         pt.russian_roulette = russian_roulette(c.o);
-        pt.lanes = c.lanes == "off"  ? LaneMode::Off
-                   : c.lanes == "on" ? LaneMode::On
-                                     : LaneMode::Auto;
+        pt.lanes = lane_mode(c.lanes);
         pt.control = control;
         pt.on_snapshot = on_snapshot;
         return render_path_traced(device, program, scene, pt);
@@ -82,6 +84,7 @@ RenderedImage render_image(const RenderCli& c, Device& device, const cl::Program
     mo.seed = c.o.seed;
     mo.quiet = c.o.quiet;
     mo.russian_roulette = russian_roulette(c.o);
+    mo.lanes = lane_mode(c.lanes);
     mo.control = control;
     // Under a time budget the pool must not eat the budget (quick_bootstrap_count).
     if (c.o.time_budget > 0 && mo.bootstrap <= 0)
@@ -217,10 +220,11 @@ Command add_render_command(CLI::App& app) {
                     "difference: D = F - H of --edit with the two-scene chain")
         ->check(CLI::IsMember({"path", "pssmlt", "difference"}));
     sub->add_option("--lanes", c->lanes,
-                    "Path tracing: auto (the default: on for CPU devices, off for GPUs), on or "
-                    "off. On traces a pixel's samples eight at a time and shades them in SIMD "
-                    "lanes; off uses the one-path-per-work-item kernel. Same estimate, other "
-                    "bits; the EXR's mltedit:kernel says which ran")
+                    "Path tracing and pssmlt: auto (the default: on for CPU devices, off for "
+                    "GPUs), on or off. On traces a pixel's samples (pssmlt: eight chains' "
+                    "proposals) eight at a time and shades them in SIMD lanes; off uses one path "
+                    "(chain) per work-item. Same estimate, other bits; the EXR's mltedit:kernel "
+                    "says which ran")
         ->check(CLI::IsMember({"auto", "on", "off"}));
     sub->add_option("--edit", c->edit,
                     "Edit file (MakeNamedMaterial/Texture directives) or a second scene file "

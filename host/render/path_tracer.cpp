@@ -129,9 +129,7 @@ RenderedImage render_path_traced(Device& device, const cl::Program& program,
     img.spp = options.spp;
 
     PtBuffers b = allocate_pt(device, pixels, scene.info);
-    const bool lanes =
-        !scene.lane_kernel.empty() && (options.lanes == LaneMode::On ||
-                                       (options.lanes == LaneMode::Auto && device.entry().is_cpu));
+    const bool lanes = lanes_chosen(options.lanes, device.entry().is_cpu, scene.lane_kernel);
     img.kernel = lanes ? scene.lane_kernel : "render_pt";
     cl::Kernel k(program, img.kernel.c_str());
     KernelArgs args(k);
@@ -154,7 +152,7 @@ RenderedImage render_path_traced(Device& device, const cl::Program& program,
     // idle, so the automatic choice is a whole number of groups, unless the device limits the
     // loop iterations of a launch (work_per_invocation has sized it to that limit).
     if (lanes && options.samples_per_pass <= 0 && device.entry().loop_iteration_limit == 0)
-        per_pass = (per_pass + 7) / 8 * 8;
+        per_pass = (per_pass + MLT_LANES - 1) / MLT_LANES * MLT_LANES;
     auto snapshot = [&](int done) {
         RenderedImage part = img;
         part.spp = done;

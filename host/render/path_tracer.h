@@ -4,6 +4,7 @@
 #include "host/cl/device.h"
 #include "host/cl/kernel_args.h"
 #include "host/render/sampling_control.h"
+#include "host/upload/lane_support.h"
 #include "host/upload/scene_setup.h"
 
 #include <cstdint>
@@ -12,9 +13,6 @@
 #include <vector>
 
 namespace mltedit {
-
-// Whether path tracing takes the lane kernels (PathTraceOptions::lanes).
-enum class LaneMode { Auto, On, Off };
 
 struct PathTraceOptions {
     int spp = 16;
@@ -28,9 +26,8 @@ struct PathTraceOptions {
     bool russian_roulette = true;
     // Eight samples of a pixel traced together and shaded in float8 lanes where the scene's
     // features allow (DeviceScene::lane_kernel; host/upload/lane_support.h), else render_pt.
-    // The same estimator either way, other bits. Auto takes the lanes on CPU devices only: a
-    // GPU already runs its work-items in SIMD lanes, and eight paths' state per work-item costs
-    // it registers (not measured here: no GPU). render --lanes auto|on|off.
+    // The same estimator either way, other bits; Auto: on CPU devices (lanes_chosen).
+    // render --lanes auto|on|off.
     LaneMode lanes = LaneMode::Auto;
     // A time budget, snapshots or cancellation (sampling_control.h); null: spp samples, in passes
     // of samples_per_pass. With a timed control, spp is the most it renders.

@@ -569,7 +569,13 @@ void ChainRun::run() {
     auto t0 = Clock::now();
     size_t mine = 0;
     MltParams q = with_share(chains, mine);
-    cl::Kernel ks(program, "mlt_step");
+    // Eight single-scene chains per work-item where the scene's paths run in lanes
+    // (MltOptions::lanes); the chains are the same either way.
+    const bool lanes = o.target == MLT_TARGET_LUMINANCE && scene.info.num_scenes == 1u &&
+                       lanes_chosen(o.lanes, device.entry().is_cpu, scene.lane_kernel);
+    res.kernel = lanes ? chain_lane_kernel(scene.lane_kernel) : "mlt_step";
+    const size_t work_items = lanes ? (mine + MLT_LANES - 1) / MLT_LANES : mine;
+    cl::Kernel ks(program, res.kernel.c_str());
     KernelArgs step_args(ks);
     step_args.scene(scene);
     const size_t params_arg = step_args.index_of_next();
@@ -605,7 +611,7 @@ void ChainRun::run() {
         q.splat = p.splat;
         q.mutations = p.mutations;
         step_args.reset(params_arg, q);
-        if (mine > 0) run_kernel_1d(device, ks, mine);
+        if (mine > 0) run_kernel_1d(device, ks, work_items);
         done += p.mutations;
         if (p.splat) {
             pacer.launched(p.mutations, seconds_since(t_launch));
@@ -804,6 +810,7 @@ RenderedImage image_of(const MltResult& r, const MltOptions& o) {
     img.seconds = r.seconds_bootstrap + r.seconds_chains;
     img.paths = r.mutations;
     img.nonfinite_samples = r.stats.counts[MLT_STAT_NONFINITE];
+    img.kernel = r.kernel;
     return img;
 }
 

@@ -12,6 +12,7 @@
 
 #include "host/cl/device.h"
 #include "host/render/sampling_control.h"
+#include "host/upload/lane_support.h"
 #include "host/upload/scene_setup.h"
 
 #include <array>
@@ -65,6 +66,11 @@ struct MltOptions {
     // the time on the Cornell box and lowered ours' relMSE x time on six of the seven bench
     // cases (README, "Russian roulette").
     bool russian_roulette = true;
+    // Single-scene chains (the luminance target) run eight per work-item, their proposals'
+    // paths traced together in float8 lanes (kernels/pssmlt.cl's mlt_step_lanes*), where
+    // lanes_chosen says so for the scene's lane kernel; else one per work-item (mlt_step). The
+    // same chains and estimator, other bits. Two-scene chains always take mlt_step.
+    LaneMode lanes = LaneMode::Auto;
     uint32_t seed = 0;
     bool quiet = false;
     // MLT_TARGET_PAIR: the pixel factor Y(|D~_j|) + eps of Q (one float per pixel); empty = 1.
@@ -111,6 +117,7 @@ struct MltResult {
     bool pool_splatted = false;       // the bootstrap pool's samples were splatted (pool_splats)
     MltStats stats;
     double seconds_bootstrap = 0, seconds_chains = 0;
+    std::string kernel;     // the chains' kernel: mlt_step or an mlt_step_lanes*
     size_t state_bytes = 0; // device memory of chain state (sample vectors, states, stats)
 };
 

@@ -1,5 +1,8 @@
 #include "host/upload/lane_support.h"
 
+#include <stdexcept>
+#include <string>
+
 namespace mltedit {
 
 const char* LaneSupport::kernel() const {
@@ -7,6 +10,17 @@ const char* LaneSupport::kernel() const {
     if (lights_any) return "render_pt_lanes_any";
     if (fallback) return "render_pt_lanes_mixed";
     return conductor ? "render_pt_lanes_conductor" : "render_pt_lanes";
+}
+
+bool lanes_chosen(LaneMode mode, bool is_cpu, const std::string& lane_kernel) {
+    return !lane_kernel.empty() && (mode == LaneMode::On || (mode == LaneMode::Auto && is_cpu));
+}
+
+std::string chain_lane_kernel(const std::string& lane_kernel) {
+    const std::string pt = "render_pt";
+    if (lane_kernel.compare(0, pt.size(), pt) != 0)
+        throw std::logic_error("chain_lane_kernel: not a path-tracing lane kernel: " + lane_kernel);
+    return "mlt_step" + lane_kernel.substr(pt.size());
 }
 
 uint32_t material_lane_class(const Material& m) {

@@ -5,6 +5,8 @@
 
 #include "host/upload/scene_setup.h"
 
+#include <string>
+
 namespace mltedit {
 
 struct LaneSupport {
@@ -29,6 +31,19 @@ struct LaneSupport {
 // render_pt_lanes_any, which also draws every lane's light sample by sample_light. Two-scene
 // renders use render_pt's path sampler (the chains).
 LaneSupport lane_support(const HostScene& host);
+
+// Whether a render takes the lane kernels (PathTraceOptions::lanes, MltOptions::lanes).
+enum class LaneMode { Auto, On, Off };
+
+// Whether a render with `mode` on a device (`is_cpu`: a CPU device) takes the lanes of a scene
+// whose path-tracing lane kernel is `lane_kernel` (DeviceScene::lane_kernel; "": none). Auto
+// takes them on CPU devices only: a GPU already runs its work-items in SIMD lanes, and eight
+// paths' state per work-item costs it registers (not measured here: no GPU).
+bool lanes_chosen(LaneMode mode, bool is_cpu, const std::string& lane_kernel);
+
+// The chains' kernel of kernels/pssmlt.cl for the scenes of path-tracing lane kernel
+// `lane_kernel`: render_pt_lanes<suffix> -> mlt_step_lanes<suffix>.
+std::string chain_lane_kernel(const std::string& lane_kernel);
 
 // MLT_LANE_CLASS_* of a material: what the lanes shade lane-wide (Material::lane_class).
 uint32_t material_lane_class(const Material& m);

@@ -380,6 +380,10 @@ enum { MLT_STATS(MLT_STAT_ENUM_) MLT_STAT_COUNT };
 // a chain's state with roulette has MLT_NUM_DIMS_RR(max_depth, 1) dimensions.
 #define MLT_NUM_DIMS_RR(max_depth, rr) (MLT_NUM_DIMS(max_depth) + ((rr) ? (max_depth) : 0u))
 
+// Paths per work-item of the lane kernels (path_lanes.h): a pixel's samples in render_pt_lanes*,
+// chains in mlt_step_lanes*. The host sizes their launches by it.
+#define MLT_LANES 8u
+
 // ------------------------------------------------------------------ NL-means covariance filter
 // Most entries per pixel kernels/nlmeans.cl filters in one launch (6 for a symmetric 3x3 Σ).
 #define MLT_NLM_MAX_ENTRIES 8u

@@ -17,9 +17,11 @@
 //
 // STYLE.md §6 asks for one path sampler for one and two scenes. The lane-wide code is a second
 // one, for one scene and a subset of the features; everything else it hands to trace_path's own
-// functions (lanes_fallback). It stays beside trace_path until the lanes cover the two-scene
-// dual evaluation and the chains run eight per work-item (issue 12's plan,
-// bench/results/throughput-issue12.md). test_pt_lanes holds it to trace_path's paths.
+// functions (lanes_fallback). It serves the path tracer (trace_paths8: a pixel's samples) and
+// the single-scene chains (trace_chains8: eight chains' proposals, kernels/pssmlt.cl); it stays
+// beside trace_path until the lanes cover the two-scene dual evaluation (issue 12's plan,
+// bench/results/throughput-issue12.md). test_pt_lanes holds it to trace_path's paths, and
+// test_pssmlt the chains in lanes to path tracing.
 //
 // What is lane-wide: triangles without shading normals or with their face's
 // (MLT_PRIM_FLAT_NORMALS), untextured diffuse materials and isotropic rough conductors
@@ -49,7 +51,6 @@
 // it is 0.
 #define MLT_LANE_FN inline __attribute__((always_inline))
 
-#define MLT_LANES 8u
 #define MLT_LANE_ALIVE 1u  // the lane's path goes on: its next ray is traced
 #define MLT_LANE_SHADOW 2u // the lane has a shadow ray to trace, and its contribution
 
@@ -66,7 +67,8 @@ typedef struct {
     float sr[MLT_LANES], sg[MLT_LANES], sb[MLT_LANES];    // and what it adds if unoccluded
     uint flags[MLT_LANES];                                // MLT_LANE_*
     float ppx[MLT_LANES], ppy[MLT_LANES], ppz[MLT_LANES]; // x_{i-1}: where the ray left from
-    ulong key[MLT_LANES];                                 // each lane's hash stream
+    ulong key[MLT_LANES];                                 // each lane's hash stream,
+    const MLT_GLOBAL float* stored[MLT_LANES]; // or its chain's sample vector (0: the stream)
 } PathLanes;
 
 // The running state of eight paths (one scene: path_lanes.h's header comment).
@@ -86,6 +88,19 @@ typedef struct {
 #define MLT_G8I(E, v)                                                                              \
     ((int8)(E(v.s0), E(v.s1), E(v.s2), E(v.s3), E(v.s4), E(v.s5), E(v.s6), E(v.s7)))
 #define MLT_L8(a) vload8(0, a)
+
+// Dimension d of the eight lanes' primary samples: the chains' stored vectors where `chained`
+// (a kernel constant: trace_chains8), else the hash streams (trace_paths8).
+MLT_LANE_FN float8 lanes_dim(const PathLanes* pl, ulong8 key, const int chained, uint d) {
+    if (!chained) return hash_uniform8(key, d);
+    return (float8)(pl->stored[0][d], pl->stored[1][d], pl->stored[2][d], pl->stored[3][d],
+                    pl->stored[4][d], pl->stored[5][d], pl->stored[6][d], pl->stored[7][d]);
+}
+
+// The same for lane j alone, as SampleSource's sample_dim reads it.
+MLT_FN float lane_dim(const PathLanes* pl, uint j, uint d) {
+    return pl->stored[j] != 0 ? pl->stored[j][d] : hash_uniform(pl->key[j], d);
+}
 
 // Closest hits of the alive lanes' rays, one lane at a time (the product's traversal).
 MLT_FN void lanes_extend(const SceneView* sc, PathLanes* pl, uint* rays) {
@@ -173,7 +188,7 @@ MLT_FN void lanes_fallback(const SceneView* sc, uint bounce, uint rr_base, int8 
         ps.P_prev[0] = dual_f(0, ps.prev_delta[0] ? 1.0f : 1.0f / pdf[j]);
         ps.eta_scale = eta[j];
         SampleSource src;
-        src.stored = 0;
+        src.stored = pl->stored[j];
         src.key = pl->key[j];
         if (hit.prim == 0xffffffffu) {
             path_add_escaped(sc, &res, &ps, 1u, ray.d);
@@ -241,13 +256,13 @@ MLT_FN void lanes_fallback(const SceneView* sc, uint bounce, uint rr_base, int8 
 }
 
 // One bounce's shading of all eight lanes: emission at the hit, then (below max_depth) a light
-// sample, a BSDF sample and roulette. key: each lane's hash stream; rr_base as trace_path's.
-// conductor, fallback, lights_any: constants of the kernel (the conductor's lanes;
-// lanes_fallback for the vertices the lane-wide code does not cover; sample_light for every
-// lane's light sample).
+// sample, a BSDF sample and roulette. key: each lane's hash stream (chained: the stored vectors
+// instead, lanes_dim); rr_base as trace_path's. chained, conductor, fallback, lights_any:
+// constants of the kernel (the chains' samples; the conductor's lanes; lanes_fallback for the
+// vertices the lane-wide code does not cover; sample_light for every lane's light sample).
 MLT_LANE_FN void lanes_shade(const SceneView* sc, ulong8 key, uint bounce, uint rr_base,
-                             const int conductor, const int fallback, const int lights_any,
-                             PathLanes* pl, LaneState* st, uint* rays) {
+                             const int chained, const int conductor, const int fallback,
+                             const int lights_any, PathLanes* pl, LaneState* st, uint* rays) {
     const MLT_GLOBAL Primitive* prims = sc->prims;
     const MLT_GLOBAL Vertex* verts = sc->verts;
     const MLT_GLOBAL Light* lights = sc->lights;
@@ -416,11 +431,10 @@ MLT_LANE_FN void lanes_shade(const SceneView* sc, ulong8 key, uint bounce, uint 
             for (uint f = 6; f < 17; ++f)
                 ls_out[f][j] = 0.0f;
             if (!go[j]) continue;
-            const ulong kj = pl->key[j];
             const float3 p = make_float3(ls_out[0][j], ls_out[1][j], ls_out[2][j]);
             LightSample ls;
-            if (!sample_light(sc, p, hash_uniform(kj, base + 3u),
-                              make_float2(hash_uniform(kj, base + 4u), hash_uniform(kj, base + 5u)),
+            if (!sample_light(sc, p, lane_dim(pl, j, base + 3u),
+                              make_float2(lane_dim(pl, j, base + 4u), lane_dim(pl, j, base + 5u)),
                               &ls))
                 continue;
             const float3 o =
@@ -462,10 +476,11 @@ MLT_LANE_FN void lanes_shade(const SceneView* sc, ulong8 key, uint bounce, uint 
     } else {
         // Triangle area lights only: a light by the light CDF, a point on its triangle as
         // sample_area_light_point places it, all lane-wide.
-        const float8 ul = hash_uniform8(key, base + 3u);
+        const float8 ul = lanes_dim(pl, key, chained, base + 3u);
 #define MLT_LSELECT_(u) light_select(sc->light_cdf, sc->info.num_lights, u)
         li = MLT_G8U(MLT_LSELECT_, ul);
-        const float8 u1 = hash_uniform8(key, base + 4u), u2 = hash_uniform8(key, base + 5u);
+        const float8 u1 = lanes_dim(pl, key, chained, base + 4u),
+                     u2 = lanes_dim(pl, key, chained, base + 5u);
         const int8 lo = u1 < u2;
         const float8 lb1 = select(u1 - 0.5f * u2, 0.5f * u1, lo);
         const float8 lb2 = select(0.5f * u2, u2 - 0.5f * u1, lo);
@@ -576,7 +591,8 @@ MLT_LANE_FN void lanes_shade(const SceneView* sc, ulong8 key, uint bounce, uint 
     // BSDF sampling (dimensions base + 1, base + 2; one lobe, so base + 0 is unread): a cosine
     // direction on wo's side by the concentric map (diffuse_sample), weight f cos / pdf = R;
     // conductor lanes sample a visible normal.
-    const float8 v1 = hash_uniform8(key, base + 1u), v2 = hash_uniform8(key, base + 2u);
+    const float8 v1 = lanes_dim(pl, key, chained, base + 1u),
+                 v2 = lanes_dim(pl, key, chained, base + 2u);
     float8 lx, ly;
     sample_uniform_disk_concentric8(v1, v2, &lx, &ly);
     const float8 cz = sqrt(fmax(0.0f, 1.0f - lx * lx - ly * ly));
@@ -617,7 +633,7 @@ MLT_LANE_FN void lanes_shade(const SceneView* sc, ulong8 key, uint bounce, uint 
     if (rr_base != 0u && bounce >= 1u) {
         const float8 q = fmax(tr, fmax(tg, tb)) * st->eta;
         const int8 rolled = q < 1.0f;
-        const int8 survive = hash_uniform8(key, rr_base + bounce) < q;
+        const int8 survive = lanes_dim(pl, key, chained, rr_base + bounce) < q;
         cont &= ~rolled | survive;
         const float8 inv = select((float8)(1.0f), 1.0f / q, rolled);
         tr *= inv;
@@ -646,48 +662,85 @@ MLT_LANE_FN void lanes_shade(const SceneView* sc, ulong8 key, uint bounce, uint 
     vstore8(select(kept_flags, out, convert_uint8(lw)), 0, pl->flags);
 }
 
+// The bounces of eight paths whose camera rays, x_0 and flags `pl` holds: each lane's radiance
+// in out_r/g/b, the rays cast added to *rays. Constants as lanes_shade's.
+MLT_LANE_FN void lanes_run(const SceneView* sc, PathLanes* pl, ulong8 key, uint rr_base,
+                           const int chained, const int conductor, const int fallback,
+                           const int lights_any, float* out_r, float* out_g, float* out_b,
+                           uint* rays) {
+    LaneState st;
+    st.tr = st.tg = st.tb = (float8)(1.0f);
+    st.lr = st.lg = st.lb = (float8)(0.0f);
+    st.pdf = (float8)(0.0f);
+    st.eta = (float8)(1.0f);
+    for (uint bounce = 0; bounce <= sc->info.max_depth; ++bounce) {
+        if (!any(vload8(0, pl->flags) != 0u)) break;
+        lanes_extend(sc, pl, rays);
+        lanes_shade(sc, key, bounce, rr_base, chained, conductor, fallback, lights_any, pl, &st,
+                    rays);
+        lanes_shadow(sc, pl, &st, rays);
+    }
+    vstore8(st.lr, 0, out_r);
+    vstore8(st.lg, 0, out_g);
+    vstore8(st.lb, 0, out_b);
+}
+
+// Lane j's camera ray through raster position `raster`, its path alive iff `alive`.
+MLT_FN void lanes_start(const SceneInfo* info, PathLanes* pl, uint j, float2 raster, int alive) {
+    const Ray r = camera_ray(info, raster);
+    pl->ox[j] = r.o.x;
+    pl->oy[j] = r.o.y;
+    pl->oz[j] = r.o.z;
+    pl->dx[j] = r.d.x;
+    pl->dy[j] = r.d.y;
+    pl->dz[j] = r.d.z;
+    pl->ppx[j] = r.o.x;
+    pl->ppy[j] = r.o.y;
+    pl->ppz[j] = r.o.z;
+    pl->flags[j] = alive ? MLT_LANE_ALIVE : 0u;
+}
+
 // Samples sample0 .. sample0 + 7 of pixel `pixel` (lanes beyond `count` stay idle): each lane's
-// radiance in out_r/g/b, and the rays cast added to *rays. conductor, fallback: the kernel's
-// constants (lanes_shade).
+// radiance in out_r/g/b, and the rays cast added to *rays. conductor, fallback, lights_any: the
+// kernel's constants (lanes_shade).
 MLT_LANE_FN void trace_paths8(const SceneView* sc, uint seed, uint pixel, uint sample0, uint count,
                               uint rr_base, const int conductor, const int fallback,
                               const int lights_any, float* out_r, float* out_g, float* out_b,
                               uint* rays) {
     PathLanes pl;
-    LaneState st;
     const SceneInfo* info = &sc->info;
     const float px = (float)(pixel % info->width), py = (float)(pixel / info->width);
     for (uint j = 0; j < MLT_LANES; ++j) {
         const ulong k = rng_key(MLT_RNG_PATH_TRACE, seed, pixel, sample0 + j);
-        const float2 raster = make_float2(px + hash_uniform(k, 0u), py + hash_uniform(k, 1u));
-        const Ray r = camera_ray(info, raster);
-        pl.ox[j] = r.o.x;
-        pl.oy[j] = r.o.y;
-        pl.oz[j] = r.o.z;
-        pl.dx[j] = r.d.x;
-        pl.dy[j] = r.d.y;
-        pl.dz[j] = r.d.z;
-        pl.ppx[j] = r.o.x;
-        pl.ppy[j] = r.o.y;
-        pl.ppz[j] = r.o.z;
+        lanes_start(info, &pl, j, make_float2(px + hash_uniform(k, 0u), py + hash_uniform(k, 1u)),
+                    j < count);
         pl.key[j] = k;
-        pl.flags[j] = j < count ? MLT_LANE_ALIVE : 0u;
+        pl.stored[j] = 0;
     }
     const ulong8 key = rng_key8(MLT_RNG_PATH_TRACE, seed, (uint8)(pixel),
                                 (uint8)(sample0) + (uint8)(0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u));
-    st.tr = st.tg = st.tb = (float8)(1.0f);
-    st.lr = st.lg = st.lb = (float8)(0.0f);
-    st.pdf = (float8)(0.0f);
-    st.eta = (float8)(1.0f);
-    for (uint bounce = 0; bounce <= info->max_depth; ++bounce) {
-        if (!any(vload8(0, pl.flags) != 0u)) break;
-        lanes_extend(sc, &pl, rays);
-        lanes_shade(sc, key, bounce, rr_base, conductor, fallback, lights_any, &pl, &st, rays);
-        lanes_shadow(sc, &pl, &st, rays);
+    lanes_run(sc, &pl, key, rr_base, 0, conductor, fallback, lights_any, out_r, out_g, out_b, rays);
+}
+
+// The paths of eight Markov chains' states u[j] (ALGORITHM.md §3: the raster position from
+// u[j][0], u[j][1] as mlt_evaluate's, every other dimension read from the vector), lane j alive
+// iff bit j of `alive`; u[j] must point to a vector even for an idle lane (the reads are
+// lane-wide). Output as trace_paths8's.
+MLT_LANE_FN void trace_chains8(const SceneView* sc, const MLT_GLOBAL float* const* u, uint alive,
+                               uint rr_base, const int conductor, const int fallback,
+                               const int lights_any, float* out_r, float* out_g, float* out_b,
+                               uint* rays) {
+    PathLanes pl;
+    const SceneInfo* info = &sc->info;
+    for (uint j = 0; j < MLT_LANES; ++j) {
+        lanes_start(info, &pl, j,
+                    make_float2(u[j][0] * (float)info->width, u[j][1] * (float)info->height),
+                    (alive >> j) & 1u);
+        pl.key[j] = 0ul;
+        pl.stored[j] = u[j];
     }
-    vstore8(st.lr, 0, out_r);
-    vstore8(st.lg, 0, out_g);
-    vstore8(st.lb, 0, out_b);
+    lanes_run(sc, &pl, (ulong8)(0ul), rr_base, 1, conductor, fallback, lights_any, out_r, out_g,
+              out_b, rays);
 }
 
 #endif // MLTEDIT_PATH_LANES_H
