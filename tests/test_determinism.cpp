@@ -17,8 +17,9 @@ Image render(const test::TempDir& dir, const std::string& name, const std::strin
     std::string extra =
         integrator == "path"          ? ""
         : integrator == "path-scalar" ? " --lanes off"
-        : integrator == "pssmlt"
-            ? " --integrator pssmlt --chains 256 --bootstrap 8000"
+        : integrator == "pssmlt"      ? " --integrator pssmlt --chains 256 --bootstrap 8000"
+        : integrator == "pssmlt-scalar"
+            ? " --integrator pssmlt --chains 256 --bootstrap 8000 --lanes off"
             : " --integrator difference --chains 256 --bootstrap 8000 --edit " MLTEDIT_SOURCE_DIR
               "/scenes/cornell-box/edits/tallbox-gold.pbrt";
     test::CliResult r = test::run_mltedit(
@@ -45,9 +46,10 @@ bool same_bits(const Image& a, const Image& b) {
 } // namespace
 
 TEST_CASE("same seed: bit-identical images, also with 1 and 2 PoCL threads", "[determinism]") {
-    // path: the Cornell box takes the lane kernel (tests/test_pt_lanes.cpp); path-scalar is
-    // render_pt.
-    for (const std::string integrator : {"path", "path-scalar", "pssmlt", "difference"}) {
+    // path and pssmlt: the Cornell box takes the lane kernels (tests/test_pt_lanes.cpp,
+    // test_pssmlt.cpp); path-scalar is render_pt, pssmlt-scalar mlt_step.
+    for (const std::string integrator :
+         {"path", "path-scalar", "pssmlt", "pssmlt-scalar", "difference"}) {
         INFO(integrator);
         test::TempDir dir;
         Image a = render(dir, "a.exr", "POCL_MAX_PTHREAD_COUNT=2", 7, integrator);
@@ -56,6 +58,8 @@ TEST_CASE("same seed: bit-identical images, also with 1 and 2 PoCL threads", "[d
         REQUIRE(a.layers.size() == 2);
         if (integrator == "path") CHECK(a.metadata.at("mltedit:kernel") == "render_pt_lanes");
         if (integrator == "path-scalar") CHECK(a.metadata.at("mltedit:kernel") == "render_pt");
+        if (integrator == "pssmlt") CHECK(a.metadata.at("mltedit:kernel") == "mlt_step_lanes");
+        if (integrator == "pssmlt-scalar") CHECK(a.metadata.at("mltedit:kernel") == "mlt_step");
         CHECK(same_bits(a, b));
         CHECK(same_bits(a, c));
         Image d = render(dir, "d.exr", "POCL_MAX_PTHREAD_COUNT=2", 8, integrator);
