@@ -43,9 +43,7 @@ LaneSupport lane_support(const HostScene& host) {
         s.fallback |= c == MLT_LANE_CLASS_NONE;
     }
     for (const Primitive& p : host.geometry.prims) {
-        const bool flat = p.kind == MLT_PRIM_TRIANGLE &&
-                          (!(p.flags & MLT_PRIM_HAS_NORMALS) || (p.flags & MLT_PRIM_FLAT_NORMALS));
-        if (!flat) {
+        if (!MLT_PRIM_LANE_FLAT(p.kind, p.flags)) {
             s.fallback = true;
             break;
         }

@@ -18,8 +18,14 @@
 #define MLT_PRIM_HAS_UV 4u      // triangle: vertices carry uv; else pbrt-v4's (0,0), (1,0), (1,1)
 // Triangle: it has shading normals, and they are its face's own (within 1e-6 of parallel: a flat
 // mesh written with normals), so path tracing's lanes (path_lanes.h) may shade it with the face
-// normal. Set by host/upload/geometry.cpp; nothing else reads it.
+// normal. Set by host/upload/geometry.cpp; read through MLT_PRIM_LANE_FLAT.
 #define MLT_PRIM_FLAT_NORMALS 8u
+// Whether a primitive of this kind and flags is shaded by the lanes with its face normal: a
+// triangle without shading normals, or with its face's. The one rule for path_lanes.h's
+// lane-wide vertices and host/upload/lane_support.cpp's choice of kernel.
+#define MLT_PRIM_LANE_FLAT(kind, flags)                                                            \
+    ((kind) == MLT_PRIM_TRIANGLE &&                                                                \
+     (!((flags)&MLT_PRIM_HAS_NORMALS) || ((flags)&MLT_PRIM_FLAT_NORMALS)))
 
 // An 8-wide BVH node, 256 bytes (host/upload/bvh8.h builds it, bvh_traverse.h walks it). The
 // eight children's boxes are stored by axis and bound (lo_x[0..7], hi_x[0..7], ...), so one slab

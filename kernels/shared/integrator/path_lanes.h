@@ -282,8 +282,7 @@ MLT_LANE_FN void lanes_shade(const SceneView* sc, ulong8 key, uint bounce, uint 
     uint8 ph = select(ph_raw, (uint8)(0u), convert_uint8(hit == 0));
     if (fallback) {
 #define MLT_PLANE_(k)                                                                              \
-    ((prims[k].kind == MLT_PRIM_TRIANGLE &&                                                        \
-      (!(prims[k].flags & MLT_PRIM_HAS_NORMALS) || (prims[k].flags & MLT_PRIM_FLAT_NORMALS)) &&    \
+    ((MLT_PRIM_LANE_FLAT(prims[k].kind, prims[k].flags) &&                                         \
       materials[prims[k].material].lane_class != MLT_LANE_CLASS_NONE)                              \
          ? 1u                                                                                      \
          : 0u)
