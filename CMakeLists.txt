@@ -205,11 +205,3 @@ foreach(src ${BENCH_SOURCES})
   add_executable(bench_${name} ${src})
   target_link_libraries(bench_${name} PRIVATE mltedit_rerender)
 endforeach()
-# bench_wavefront reads its kernels from the source tree (a probe, not embedded: bench/README.md).
-target_compile_definitions(bench_wavefront PRIVATE MLTEDIT_BENCH_DIR="${CMAKE_SOURCE_DIR}/bench")
-# The probe's forms must agree with each other, and it must refuse what it does not support.
-add_test(NAME bench_wavefront_forms
-         COMMAND ${CMAKE_SOURCE_DIR}/tests/bench/wavefront_forms.sh $<TARGET_FILE:bench_wavefront>
-                 ${CMAKE_SOURCE_DIR}/scenes)
-set_tests_properties(bench_wavefront_forms PROPERTIES TIMEOUT 300 ENVIRONMENT
-                     "MLTEDIT_CACHE_DIR=${MLTEDIT_TEST_CACHE};POCL_CACHE_DIR=${MLTEDIT_TEST_CACHE}/pocl")

@@ -2,7 +2,7 @@
 """bench/peers.py: path-tracing throughput of mltedit against Mitsuba 3 on the shared Cornell box,
 interleaved in one sitting, at 2 threads and at 1; writes bench/results/peers.md. Not part of CI.
 
-    bench/peers.py [--build build] [--venv DIR] [--rounds 3] [--spp 64] [--threads 2,1] [--probe]
+    bench/peers.py [--build build] [--venv DIR] [--rounds 3] [--spp 64] [--threads 2,1]
 
 Mitsuba is a benchmark peer, never a dependency of the product: on the first run this script
 makes a virtual environment (--venv, default ~/.cache/mltedit/peers-venv) and installs
@@ -16,9 +16,7 @@ without SIMD lanes, a third). Each renderer's own render time,
 without start-up, scene load or compile (Mitsuba: after a warm-up render that JIT-compiles;
 mltedit: its "render S" figure, kernels from the program cache after the first round). Threads:
 dr.set_thread_count for Mitsuba, POCL_MAX_PTHREAD_COUNT for mltedit. Medians over the rounds;
-this machine is noisy, so read ratios within one report only. --probe adds a row for issue 12's
-probe of SIMD across rays (bench_wavefront --shade paths8, bench/README.md): not the product,
-a projection of what float8 shading would give on this scene."""
+this machine is noisy, so read ratios within one report only."""
 
 import os
 import re
@@ -44,8 +42,6 @@ def options():
     ap.add_argument("--rounds", type=int, default=3, help="interleaved rounds [3]")
     ap.add_argument("--spp", type=int, default=64, help="samples per pixel [64]")
     ap.add_argument("--threads", default="2,1", help="thread counts [2,1]")
-    ap.add_argument("--probe", action="store_true",
-                    help="add bench_wavefront --shade paths8 (issue 12's probe) as a row")
     ap.add_argument("--output", default=os.path.join(bl.ROOT, "bench", "results", "peers.md"))
     return ap.parse_args()
 
@@ -90,18 +86,6 @@ def mltedit_seconds(build, spp, threads, rr, lanes="on"):
     return float(m.group(1))
 
 
-def probe_seconds(build, spp, threads):
-    env = dict(os.environ, POCL_MAX_PTHREAD_COUNT=str(threads))
-    scene = os.path.join(bl.SHARED, "cornell-box", "scene-v4.pbrt")
-    out = subprocess.run([os.path.join(build, "bench_wavefront"), scene, "--spp", str(spp),
-                          "--resolution", "256x256", "--maxdepth", "5", "--shade", "paths8",
-                          "--repeat", "1"], capture_output=True, text=True, env=env)
-    m = re.search(r"seconds=([0-9.]+)", out.stdout)
-    if not m:
-        sys.exit(f"peers.py: bench_wavefront failed:\n{out.stdout}{out.stderr}")
-    return float(m.group(1))
-
-
 def main():
     args = options()
     python = ensure_mitsuba(args.venv)
@@ -117,9 +101,6 @@ def main():
                 lambda t: mltedit_seconds(args.build, args.spp, t, "on")),
                ("mltedit `--rr off --lanes off` (render_pt, one path per work-item)",
                 lambda t: mltedit_seconds(args.build, args.spp, t, "off", "off"))]
-    if args.probe:
-        runners.append(("issue 12's probe `bench_wavefront --shade paths8` (not the product)",
-                        lambda t: probe_seconds(args.build, args.spp, t)))
     t0, start = bl.utc_now(), time.monotonic()
     times = bl.interleaved_rounds(args.rounds, threads, runners, lambda s: f"seconds={s}")
     rate = {k: paths / statistics.median(v) / 1e6 for k, v in times.items() if v}
@@ -130,7 +111,7 @@ def main():
              f"(mltedit), 256x256, {args.spp} spp, pbrt maxdepth 5; medians of {args.rounds} "
              "interleaved rounds, each renderer's own render time",
              f"- command: `bench/peers.py --rounds {args.rounds} --spp {args.spp} "
-             f"--threads {args.threads}{' --probe' if args.probe else ''}`", "",
+             f"--threads {args.threads}`", "",
              *bl.table_head("renderer", *[f"M paths/s, {t} thread{'s' if t > 1 else ''}"
                                           for t in threads],
                             *[f"÷ llvm_ad_rgb, {t}" for t in threads])]
