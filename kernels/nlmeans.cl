@@ -2,8 +2,11 @@
 // One work-item per MLT_NLM_RUN pixels of a row; no barriers, no local memory; the loops run in
 // a fixed order, so the result is a pure function of the inputs and the device. Run by host/rerender/nlmeans.cpp.
 //
-//   nlm_filter  out_p = Σ_q w(p,q) in_q / Σ_q w(p,q) for every entry of an N-entry image, with
-//               weights w(p,q) from a guide image u (rgb) and its per-pixel variance V (rgb).
+//   nlm_filter  out_p = (in_p + Σ_{q≠p} w(p,q) lent_q) / Σ_q w(p,q) for every entry of an
+//               N-entry image, with weights w(p,q) from a guide image u (rgb) and its per-pixel
+//               variance V (rgb). lent_q is what q lends its neighbours: in_q, scaled down where
+//               it is an outlier of its neighbourhood (host/rerender/nlmeans.h,
+//               nlm_lent_entries); a pixel's own entries count in full.
 //
 // The weights use Rousselle et al.'s variance-cancelling distance (Rousselle, Knaus and Zwicker,
 // "Adaptive Rendering with Non-Local Means Filtering", SIGGRAPH Asia 2012): per channel c,
@@ -15,7 +18,7 @@
 // skipped. w(p,p) = 1 always and a NaN d² (a NaN in the guide) gives w = 0, so the denominator
 // is at least 1. The same non-negative weights multiply
 // every entry, so an image of PSD matrices (6 unique entries of a 3x3 Σ) filters to convex
-// combinations of them: PSD again.
+// combinations of them and of their non-negative multiples: PSD again.
 #include "kernels/shared/core/types.h"
 
 MLT_FN int nlm_clamp_index(int x, int n) {
@@ -60,7 +63,8 @@ MLT_FN float nlm_column_distance(const NlmParams* p, __global const float* guide
 // (id % runs per row). The neighbours q run in the same order as for one pixel at a time: rows
 // of the window, then columns, each pixel skipping those outside the image.
 __kernel void nlm_filter(NlmParams p, __global const float* guide, __global const float* guide_var,
-                         __global const float* in, __global float* out) {
+                         __global const float* in, __global const float* lent,
+                         __global float* out) {
     const uint runs = (p.width + MLT_NLM_RUN - 1u) / MLT_NLM_RUN;
     uint id = get_global_id(0);
     if (id >= runs * p.height) return;
@@ -92,9 +96,10 @@ __kernel void nlm_filter(NlmParams p, __global const float* guide, __global cons
                 for (int i = 0; i < side; ++i)
                     sum += col[j + i];
                 float d2 = sum / (float)(3 * side * side);
-                float w = (dx == 0 && dy == 0) ? 1.0f : (isnan(d2) ? 0.0f : exp(-fmax(0.0f, d2)));
+                const int self = dx == 0 && dy == 0;
+                float w = self ? 1.0f : (isnan(d2) ? 0.0f : exp(-fmax(0.0f, d2)));
                 wsum[j] += w;
-                __global const float* src = in + (size_t)(qy * W + qx) * n;
+                __global const float* src = (self ? in : lent) + (size_t)(qy * W + qx) * n;
                 for (uint e = 0; e < n; ++e)
                     acc[j][e] += w * src[e];
             }

@@ -220,6 +220,40 @@ TEST_CASE("the weights depend on the guide only", "[nlmeans]") {
             }
 }
 
+TEST_CASE("an outlier lends its neighbours a bounded share and keeps its own entries",
+          "[nlmeans]") {
+    // A constant guide with variance: every weight is 1, so each pixel's result is the mean of
+    // its 7x7 window of what the neighbours lend (nlmeans.h, kNlmOutlierRatio) and its own.
+    const int w = 21, h = 17;
+    Guide flat{std::vector<float>(3 * (size_t)w * h, 0.5f),
+               std::vector<float>(3 * (size_t)w * h, 0.1f)};
+    std::vector<float> e((size_t)w * h, 1.0f);
+    const int ox = 10, oy = 8, mx = 4, my = 4; // an outlier, and a pixel at 10x (not one)
+    e[(size_t)oy * w + ox] = 1e6f;
+    e[(size_t)my * w + mx] = 10.0f;
+    std::vector<float> lent = nlm_lent_entries(e, 1, w, h);
+    CHECK(lent[(size_t)oy * w + ox] == kNlmOutlierRatio); // 16 x its neighbourhood's median 1
+    CHECK(lent[(size_t)my * w + mx] == 10.0f);            // below the ratio: lent in full
+    std::vector<float> got = filter(flat, e, 1, w, h);
+    auto window_mean = [&](int x, int y) {
+        double sum = 0;
+        int count = 0;
+        for (int qy = std::max(y - 3, 0); qy <= std::min(y + 3, h - 1); ++qy)
+            for (int qx = std::max(x - 3, 0); qx <= std::min(x + 3, w - 1); ++qx, ++count) {
+                const size_t q = (size_t)qy * w + qx;
+                sum += (qx == x && qy == y) ? e[q] : lent[q];
+            }
+        return sum / count;
+    };
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            REQUIRE(got[(size_t)y * w + x] == Approx(window_mean(x, y)).epsilon(1e-5));
+    // The neighbour beside the outlier: (48 + 16) / 49, not (48 + 10^6) / 49.
+    CHECK(got[(size_t)oy * w + ox + 1] == Approx(64.0 / 49.0).epsilon(1e-5));
+    // The outlier itself keeps its variance for the blend to see.
+    CHECK(got[(size_t)oy * w + ox] > 1e6f / 49.0f);
+}
+
 TEST_CASE("nlmeans rejects sizes it cannot filter", "[nlmeans]") {
     Guide g = noisy_guide(4, 4, 1);
     std::vector<float> e(16 * 9);

@@ -29,6 +29,36 @@ void check_sizes(const std::vector<float>& guide, const std::vector<float>& var,
 
 } // namespace
 
+std::vector<float> nlm_lent_entries(const std::vector<float>& entries, int entries_per_pixel,
+                                    int width, int height) {
+    const int n = entries_per_pixel, W = width, H = height;
+    std::vector<float> magnitude((size_t)W * H);
+    for (size_t i = 0; i < magnitude.size(); ++i) {
+        float m = 0.0f;
+        for (int e = 0; e < n; ++e)
+            m = std::max(m, std::fabs(entries[i * n + e]));
+        magnitude[i] = m;
+    }
+    std::vector<float> lent = entries;
+    float window[9];
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            int count = 0;
+            for (int qy = std::max(y - 1, 0); qy <= std::min(y + 1, H - 1); ++qy)
+                for (int qx = std::max(x - 1, 0); qx <= std::min(x + 1, W - 1); ++qx)
+                    window[count++] = magnitude[(size_t)qy * W + qx];
+            std::nth_element(window, window + count / 2, window + count);
+            const float bound = kNlmOutlierRatio * window[count / 2];
+            const size_t i = (size_t)y * W + x;
+            if (bound > 0.0f && magnitude[i] > bound) {
+                const float scale = bound / magnitude[i];
+                for (int e = 0; e < n; ++e)
+                    lent[i * n + e] *= scale;
+            }
+        }
+    return lent;
+}
+
 NlmParams make_nlm_params(int width, int height, int entries_per_pixel, const NlmOptions& options) {
     if (width <= 0 || height <= 0)
         throw std::invalid_argument(fmt::format("nlmeans: bad image size {}x{}", width, height));
@@ -62,13 +92,17 @@ std::vector<float> nlmeans_filter(Device& device, const cl::Program& program,
                         {{"the guide", image_bytes},
                          {"the guide's variance", image_bytes},
                          {"the covariance entries", entries.size() * sizeof(float)},
+                         {"the entries lent to neighbours", entries.size() * sizeof(float)},
                          {"the filtered entries", entries.size() * sizeof(float)}});
     const cl::Context& ctx = device.context();
     auto input = [&](const std::vector<float>& v) {
         return cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(float),
                           const_cast<float*>(v.data()));
     };
-    cl::Buffer guide = input(guide_rgb), var = input(guide_var_rgb), in = input(entries);
+    const std::vector<float> lent_entries =
+        nlm_lent_entries(entries, entries_per_pixel, width, height);
+    cl::Buffer guide = input(guide_rgb), var = input(guide_var_rgb), in = input(entries),
+               lent = input(lent_entries);
     cl::Buffer out(ctx, CL_MEM_WRITE_ONLY, entries.size() * sizeof(float));
     cl::Kernel kernel(program, "nlm_filter");
     KernelArgs(kernel)
@@ -76,6 +110,7 @@ std::vector<float> nlmeans_filter(Device& device, const cl::Program& program,
         .buffer<float>(guide)
         .buffer<float>(var)
         .buffer<float>(in)
+        .buffer<float>(lent)
         .buffer<float>(out)
         .done();
     // One work-item per run of MLT_NLM_RUN pixels of a row (kernels/nlmeans.cl).
@@ -112,6 +147,7 @@ std::vector<float> nlmeans_filter_reference(const std::vector<float>& guide_rgb,
             }
         return sum / (3.0 * (2 * P + 1) * (2 * P + 1));
     };
+    const std::vector<float> lent = nlm_lent_entries(entries, n, W, H);
     std::vector<float> out(entries.size());
     std::vector<double> acc(n);
     for (int py = 0; py < H; ++py)
@@ -121,12 +157,12 @@ std::vector<float> nlmeans_filter_reference(const std::vector<float>& guide_rgb,
             for (int qy = std::max(py - R, 0); qy <= std::min(py + R, H - 1); ++qy)
                 for (int qx = std::max(px - R, 0); qx <= std::min(px + R, W - 1); ++qx) {
                     double d2 = distance(px, py, qx, qy);
-                    double w = (qx == px && qy == py) ? 1.0
-                               : std::isnan(d2)       ? 0.0
-                                                      : std::exp(-std::max(0.0, d2));
+                    const bool self = qx == px && qy == py;
+                    double w = self ? 1.0 : std::isnan(d2) ? 0.0 : std::exp(-std::max(0.0, d2));
                     wsum += w;
+                    const std::vector<float>& src = self ? entries : lent;
                     for (int e = 0; e < n; ++e)
-                        acc[e] += w * entries[at(qx, qy) * n + e];
+                        acc[e] += w * src[at(qx, qy) * n + e];
                 }
             for (int e = 0; e < n; ++e)
                 out[at(px, py) * n + e] = (float)(acc[e] / wsum);
