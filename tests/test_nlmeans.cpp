@@ -252,6 +252,10 @@ TEST_CASE("an outlier lends its neighbours a bounded share and keeps its own ent
     CHECK(got[(size_t)oy * w + ox + 1] == Approx(64.0 / 49.0).epsilon(1e-5));
     // The outlier itself keeps its variance for the blend to see.
     CHECK(got[(size_t)oy * w + ox] > 1e6f / 49.0f);
+    // An infinite entry is lent as it is, not as 0 x inf = NaN.
+    std::vector<float> with_inf = e;
+    with_inf[(size_t)oy * w + ox] = std::numeric_limits<float>::infinity();
+    CHECK(std::isinf(nlm_lent_entries(with_inf, 1, w, h)[(size_t)oy * w + ox]));
 }
 
 TEST_CASE("nlmeans rejects sizes it cannot filter", "[nlmeans]") {

@@ -50,7 +50,9 @@ std::vector<float> nlm_lent_entries(const std::vector<float>& entries, int entri
             std::nth_element(window, window + count / 2, window + count);
             const float bound = kNlmOutlierRatio * window[count / 2];
             const size_t i = (size_t)y * W + x;
-            if (bound > 0.0f && magnitude[i] > bound) {
+            // A non-finite entry is lent as it is: scaled, +inf would become NaN (0 x inf), and
+            // the blend's fallback for non-finite Σ reads inf as "no weight", NaN as nothing.
+            if (bound > 0.0f && std::isfinite(magnitude[i]) && magnitude[i] > bound) {
                 const float scale = bound / magnitude[i];
                 for (int e = 0; e < n; ++e)
                     lent[i * n + e] *= scale;

@@ -35,7 +35,8 @@ struct NlmOptions {
 constexpr float kNlmOutlierRatio = 16.0f;
 
 // What every pixel lends its neighbours (see kNlmOutlierRatio): entries scaled by
-// min(1, ratio * median / magnitude); unscaled where the median is 0 (nothing to compare with).
+// min(1, ratio * median / magnitude); unscaled where the median is 0 (nothing to compare with)
+// or the magnitude is not finite.
 // Non-negative scales keep PSD matrices PSD.
 std::vector<float> nlm_lent_entries(const std::vector<float>& entries, int entries_per_pixel,
                                     int width, int height);
