@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
         ov.max_depth = max_depth;
         if (!(mo.spp > 0)) throw std::runtime_error("--spp must be positive");
         mo.russian_roulette = rr == "on";
-        mo.lanes = lanes == "on" ? LaneMode::On : lanes == "off" ? LaneMode::Off : LaneMode::Auto;
+        mo.lanes = lane_mode_from(lanes);
         const std::vector<int> sweep_counts =
             sweep.empty() ? std::vector<int>{} : parse_counts(sweep);
         const bool warmup = !no_warmup;

@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
         opt.spp = spp;
         opt.quiet = true;
         opt.russian_roulette = rr == "on";
-        opt.lanes = lanes == "on" ? LaneMode::On : LaneMode::Off;
+        opt.lanes = lane_mode_from(lanes);
         RenderedImage img; // the fastest repetition
         for (int r = 0; r < std::max(repeat, 1); ++r) {
             opt.seed = (uint32_t)r;

@@ -431,8 +431,9 @@ __kernel void mlt_step(MLT_SCENE_KERNEL_ARGS, MltParams p, MLT_STEP_ARGS) {
 // mlt_step for eight chains per work-item, chains 8 g .. 8 g + 7 after p.first (issue 12): each
 // chain proposes and accepts on its own, exactly as in mlt_step, and the eight proposals' paths
 // are traced together and shaded in float8 lanes (path_lanes.h's trace_chains8), as the path
-// tracer's lanes trace a pixel's samples. One scene only (the luminance target: pssmlt,
-// rjn16-mlt), for the scenes host/upload/lane_support.h admits; conductor, fallback, lights_any
+// tracer's lanes trace a pixel's samples. One scene only (the luminance target: pssmlt; the
+// two-scene chains of ours and rjn16-mlt keep mlt_step), for the scenes
+// host/upload/lane_support.h admits; conductor, fallback, lights_any
 // are its kernel's constants (render_pt_lanes*'s). The proposals' vectors are read where
 // mlt_chain_propose wrote them; the same estimator as mlt_step, other bits (the lanes' arithmetic
 // order). The work-item's rays are counted in its first chain's counters.

@@ -59,10 +59,6 @@ std::optional<SceneDesc> load_target(const RenderCli& c, const SceneDesc& source
     return target;
 }
 
-LaneMode lane_mode(const std::string& lanes) {
-    return lanes == "off" ? LaneMode::Off : lanes == "on" ? LaneMode::On : LaneMode::Auto;
-}
-
 RenderedImage render_image(const RenderCli& c, Device& device, const cl::Program& program,
                            const DeviceScene& scene, int spp, SamplingControl* control,
                            const std::function<void(const RenderedImage&)>& on_snapshot,
@@ -73,7 +69,7 @@ RenderedImage render_image(const RenderCli& c, Device& device, const cl::Program
         pt.seed = c.o.seed;
         pt.quiet = c.o.quiet;
         pt.russian_roulette = russian_roulette(c.o);
-        pt.lanes = lane_mode(c.lanes);
+        pt.lanes = lane_mode_from(c.lanes);
         pt.control = control;
         pt.on_snapshot = on_snapshot;
         return render_path_traced(device, program, scene, pt);
@@ -84,7 +80,7 @@ RenderedImage render_image(const RenderCli& c, Device& device, const cl::Program
     mo.seed = c.o.seed;
     mo.quiet = c.o.quiet;
     mo.russian_roulette = russian_roulette(c.o);
-    mo.lanes = lane_mode(c.lanes);
+    mo.lanes = lane_mode_from(c.lanes);
     mo.control = control;
     // Under a time budget the pool must not eat the budget (quick_bootstrap_count).
     if (c.o.time_budget > 0 && mo.bootstrap <= 0)

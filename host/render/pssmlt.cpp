@@ -570,8 +570,9 @@ void ChainRun::run() {
     size_t mine = 0;
     MltParams q = with_share(chains, mine);
     // Eight single-scene chains per work-item where the scene's paths run in lanes
-    // (MltOptions::lanes); the chains are the same either way.
-    const bool lanes = o.target == MLT_TARGET_LUMINANCE && scene.info.num_scenes == 1u &&
+    // (MltOptions::lanes); the chains are the same either way. A two-scene upload has no lane
+    // kernel (lane_support), so only the luminance target of one scene gets here.
+    const bool lanes = o.target == MLT_TARGET_LUMINANCE &&
                        lanes_chosen(o.lanes, device.entry().is_cpu, scene.lane_kernel);
     res.kernel = lanes ? chain_lane_kernel(scene.lane_kernel) : "mlt_step";
     const size_t work_items = lanes ? (mine + MLT_LANES - 1) / MLT_LANES : mine;

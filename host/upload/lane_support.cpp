@@ -12,6 +12,13 @@ const char* LaneSupport::kernel() const {
     return conductor ? "render_pt_lanes_conductor" : "render_pt_lanes";
 }
 
+LaneMode lane_mode_from(const std::string& value) {
+    if (value == "auto") return LaneMode::Auto;
+    if (value == "on") return LaneMode::On;
+    if (value == "off") return LaneMode::Off;
+    throw std::invalid_argument("--lanes: expected auto, on or off, got \"" + value + "\"");
+}
+
 bool lanes_chosen(LaneMode mode, bool is_cpu, const std::string& lane_kernel) {
     return !lane_kernel.empty() && (mode == LaneMode::On || (mode == LaneMode::Auto && is_cpu));
 }

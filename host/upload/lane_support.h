@@ -35,6 +35,10 @@ LaneSupport lane_support(const HostScene& host);
 // Whether a render takes the lane kernels (PathTraceOptions::lanes, MltOptions::lanes).
 enum class LaneMode { Auto, On, Off };
 
+// The LaneMode of a --lanes value: "auto", "on" or "off"; throws std::invalid_argument on
+// anything else (the CLIs check the value first).
+LaneMode lane_mode_from(const std::string& value);
+
 // Whether a render with `mode` on a device (`is_cpu`: a CPU device) takes the lanes of a scene
 // whose path-tracing lane kernel is `lane_kernel` (DeviceScene::lane_kernel; "": none). Auto
 // takes them on CPU devices only: a GPU already runs its work-items in SIMD lanes, and eight
